@@ -1,0 +1,45 @@
+"""Command-line interface: thin parse -> settings -> call.  Each sub-command lives in its own
+module with ``register(subparsers)``; bad input raises ``UsageError`` (or ``ValueError``) and
+becomes one line on stderr with exit status 2, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from tgpso import __version__
+from tgpso.cli.common import UsageError
+
+COMMANDS = ("evaluate", "model", "terrains", "bench", "optimize")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own errors: one line, exit 2
+        raise UsageError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="tgpso", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"tgpso {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name in COMMANDS:
+        importlib.import_module(f"tgpso.cli.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        return int(args.handler(args) or 0)
+    except (UsageError, ValueError) as exc:
+        print(f"tgpso: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("tgpso: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

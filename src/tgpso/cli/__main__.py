@@ -1,0 +1,5 @@
+import sys
+
+from tgpso.cli import main
+
+sys.exit(main())

@@ -1,0 +1,32 @@
+"""`tgpso bench [--json]`: simulator throughput (raw MuJoCo vs the evaluator, 1 and 2 threads)."""
+
+from __future__ import annotations
+
+import argparse
+
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.provenance import versions
+from tgpso.sim.benchmark import run_benchmark
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="measure simulator throughput")
+    p.add_argument("--terrain", type=terrain_arg, default="rock")
+    p.add_argument("--gaits", type=int, default=20, help="batch size (default 20)")
+    p.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
+    p.add_argument("--json", action="store_true")
+    add_sim_options(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.gaits < 1 or args.repeats < 1:
+        raise ValueError("bench: --gaits and --repeats must be >= 1")
+    figures = run_benchmark(args.terrain, args.gaits, (1, 2), args.repeats,
+                            evaluator_settings(args))
+    if args.json:
+        print(dumps({**figures, "versions": versions()}))
+        return 0
+    for key, value in figures.items():
+        print(f"{key:<24} {value:.4g}" if isinstance(value, float) else f"{key:<24} {value}")
+    return 0

@@ -1,0 +1,106 @@
+"""Helpers shared by the sub-commands: input parsing with one-line errors, JSON output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported as one line, exit status 2."""
+
+
+def parse_floats(text: str, count: int, what: str) -> tuple[float, ...]:
+    """Parse ``count`` comma-separated finite numbers, or raise UsageError naming ``what``."""
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != count:
+        raise UsageError(f"{what}: expected {count} comma-separated numbers, got {text!r}")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        raise UsageError(f"{what}: {text!r} is not {count} numbers") from None
+    if not all(math.isfinite(v) for v in values):
+        raise UsageError(f"{what}: values must be finite, got {text!r}")
+    return values
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return _jsonable(value.item())
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def dumps(obj: Any) -> str:
+    """JSON text of ``obj`` with NumPy values converted and non-finite floats as null."""
+    return json.dumps(_jsonable(obj), indent=2, sort_keys=False)
+
+
+def terrain_arg(text: str) -> Any:
+    """argparse type: a preset name or a .toml path -> TerrainParams (one-line errors)."""
+    from tgpso.model.terrains import resolve_terrain
+
+    try:
+        return resolve_terrain(text)
+    except (ValueError, OSError) as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_sim_options(p: argparse.ArgumentParser) -> None:
+    """Options shared by every command that simulates."""
+    g = p.add_argument_group("simulation")
+    g.add_argument("--dt", type=float, default=0.001, metavar="S",
+                   help="physics time step in seconds (default 0.001)")
+    g.add_argument("--walk-s", type=float, default=6.0, metavar="S",
+                   help="walking time per rollout in seconds (default 6)")
+    g.add_argument("--thresholds", default="calibrated", metavar="SOURCE",
+                   help="sinkage thresholds: calibrated (default), paper, paper-mm, or a JSON "
+                        "file written by `tgpso calibrate`")
+    g.add_argument("--weights-from", choices=("detected", "true"), default="detected",
+                   help="reward weights of the detected terrain class (default) or of the "
+                        "simulated terrain")
+    g.add_argument("--swing-profile", choices=("body-cycloid", "ground-cycloid"),
+                   default="body-cycloid", help="horizontal swing profile")
+
+
+def thresholds_from_arg(source: str) -> Any:
+    from tgpso.terrain.calibrate import CALIBRATED_THRESHOLDS, read_thresholds
+    from tgpso.terrain.classify import PAPER_THRESHOLDS, PAPER_THRESHOLDS_MM
+
+    named = {"calibrated": CALIBRATED_THRESHOLDS, "paper": PAPER_THRESHOLDS,
+             "paper-mm": PAPER_THRESHOLDS_MM}
+    if source in named:
+        return named[source]
+    if not source.endswith(".json"):
+        raise UsageError(f"--thresholds: {source!r} is not one of {', '.join(named)} "
+                         "or a .json file")
+    try:
+        return read_thresholds(source)
+    except OSError as exc:
+        raise UsageError(f"--thresholds: cannot read {source}: {exc.strerror}") from None
+
+
+def evaluator_settings(args: argparse.Namespace) -> Any:
+    """EvaluatorSettings from the shared simulation options (ValueError -> exit 2)."""
+    from tgpso.model.scene import PhysicsSettings
+    from tgpso.sim.evaluate import EvaluatorSettings
+    from tgpso.sim.protocol import Protocol
+
+    return EvaluatorSettings(
+        protocol=Protocol(walk_s=args.walk_s),
+        physics=PhysicsSettings(timestep_s=args.dt),
+        thresholds=thresholds_from_arg(args.thresholds),
+        weights_from=args.weights_from,
+        swing_profile=args.swing_profile,
+    )

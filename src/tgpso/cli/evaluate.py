@@ -1,0 +1,79 @@
+"""`tgpso evaluate --terrain NAME|FILE.toml --gait L,H,f [--json]`: one gait on one terrain."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_floats, terrain_arg
+from tgpso.gait.params import GaitParams
+from tgpso.provenance import versions
+from tgpso.sim.evaluate import Evaluation, Evaluator
+
+_TABLE_ROWS = (
+    ("speed_mps", "speed (m/s)", "{:.4f}"),
+    ("distance_m", "distance walked (m)", "{:.4f}"),
+    ("com_z_std_m", "COM height std sigma_z (m)", "{:.5f}"),
+    ("com_z_range_m", "COM height range (m)", "{:.5f}"),
+    ("support_margin", "support margin D (norm.)", "{:.3f}"),
+    ("force_balance_cv", "foot force std/mean", "{:.3f}"),
+    ("cot", "cost of transport", "{:.3f}"),
+    ("energy_j", "joint work W (J)", "{:.1f}"),
+    ("sinkage_m", "mean stance sinkage (m)", "{:.3e}"),
+    ("max_joint_torque_nm", "max joint torque (N m)", "{:.1f}"),
+    ("speed_score", "speed score", "{:.3f}"),
+    ("stability_score", "stability score", "{:.3f}"),
+    ("efficiency_score", "efficiency score", "{:.3f}"),
+    ("reward", "reward F", "{:.4f}"),
+    ("fitness", "fitness exp(-2.5 F)", "{:.4f}"),
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("evaluate", help="simulate one gait on one terrain and score it")
+    p.add_argument("--terrain", required=True, type=terrain_arg,
+                   help="preset name (see `tgpso terrains`) or a terrain .toml file")
+    p.add_argument("--gait", required=True, metavar="L,H,f",
+                   help="step length (m), step height (m), step frequency (Hz)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_sim_options(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    gait = GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f"))
+    settings = evaluator_settings(args)
+    with Evaluator(args.terrain, settings, nthread=1) as evaluator:
+        result = evaluator.evaluate_one(gait)
+    record = result.to_dict()
+    if args.json:
+        record["thresholds"] = {"sand_m": settings.thresholds.sand_m,
+                                "clay_m": settings.thresholds.clay_m,
+                                "source": settings.thresholds.source}
+        record["versions"] = versions()
+        print(dumps(record))
+    else:
+        print(format_table(result))
+    return 0
+
+
+def format_table(result: Evaluation) -> str:
+    """A readable two-column table of one evaluation."""
+    r = result.to_dict()
+    g = result.gait
+    lines = [
+        f"terrain {r['terrain']} (detected: {r['detected_terrain']})   "
+        f"gait L={g.step_length_m:g} m H={g.step_height_m:g} m f={g.step_frequency_hz:g} Hz   "
+        "ideal speed L f = "
+        f"{g.ideal_speed_mps:.3f} m/s",
+        f"window {r['window_start_s']:.2f}-{r['window_stop_s']:.2f} s of walking",
+    ]
+    for key, label, fmt in _TABLE_ROWS:
+        value = r.get(key, math.nan)
+        text = "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else (
+            fmt.format(value))
+        lines.append(f"  {label:<36} {text}")
+    status = "FAILED: " + str(r["reason"]) if r["failed"] else "ok"
+    lines.append(f"  {'status':<36} {status}")
+    lines.append(f"  {'constraint violations':<36} {', '.join(r['violations']) or 'none'}")
+    return "\n".join(lines)

@@ -1,0 +1,30 @@
+"""`tgpso model --terrain T --out scene.xml`: write the scene MJCF for MuJoCo's viewer."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tgpso.cli.common import UsageError, terrain_arg
+from tgpso.model.scene import PhysicsSettings, build_scene
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("model", help="write the MJCF scene of the robot on a terrain")
+    p.add_argument("--terrain", required=True, type=terrain_arg, help="preset or .toml file")
+    p.add_argument("--out", required=True, type=Path, help="output .xml path")
+    p.add_argument("--dt", type=float, default=0.001, help="physics time step (s)")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    scene = build_scene(args.terrain, physics=PhysicsSettings(timestep_s=args.dt))
+    if args.out.is_dir():
+        raise UsageError(f"--out: {args.out} is a directory; give a file name")
+    try:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(scene.xml)
+    except OSError as exc:
+        raise UsageError(f"--out: cannot write {args.out}: {exc.strerror}") from None
+    print(f"wrote {args.out} (view with: python -m mujoco.viewer --mjcf={args.out})")
+    return 0

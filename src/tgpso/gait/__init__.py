@@ -1,0 +1,1 @@
+"""Pure-NumPy gait: parameters and bounds, tripod foot trajectories, leg IK/FK."""

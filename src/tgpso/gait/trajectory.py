@@ -1,0 +1,292 @@
+"""Tripod foot trajectories in the body frame and the joint targets that track them.
+
+SPEC section 2.  Walking is along the body's +x.  Duty factor 0.5: within each cycle of
+period 1/f the gait phase ``phi = (t f) mod 1``; tripod {1,3,5} swings for phi in [0, 0.5)
+and stands for phi in [0.5, 1); tripod {2,4,6} is half a cycle behind.  Each foot moves about
+its nominal position (``RobotGeometry.nominal_feet_body_m``) by a fore-aft offset x and a lift z:
+
+- stance (progress u in [0, 1)): x = L/4 - (L/2) u, z = 0, a straight line backward at
+  exactly L f relative to the body (stroke L/2 per half cycle, so the ideal speed is v = L f);
+- swing (progress s in [0, 1)): z = H (1 - cos 2 pi s) / 2 (peak H at s = 1/2, zero vertical
+  velocity at lift-off and touch-down) and x = -L/4 + (L/2) g(s) with one of two profiles:
+
+  ``"body-cycloid"`` (default): g(s) = s - sin(2 pi s) / (2 pi).  The foot stays within
+  [-L/4, L/4] and has zero horizontal velocity *relative to the body* at lift-off and
+  touch-down (peak 2 L f); on the ground it therefore lands moving forward at about L f.
+  ``"ground-cycloid"``: g(s) = s - sin(2 pi s) / pi, a cycloid in the *world* frame for a body
+  moving at L f: horizontal velocity continuous with stance (-L f relative to the body, zero
+  over the ground) at both ends, peak 3 L f relative to the body, and the foot runs
+  0.109 L / 2 past either end of the stroke (at s = 1/6 and 5/6).
+
+Start-up: at t = 0 all six feet stand at their nominal positions.  Over the first
+``ramp_cycles`` cycles both offsets are scaled by the raised-cosine envelope
+e(t) = (1 - cos(pi t / t_ramp)) / 2, t_ramp = ramp_cycles / f (then e = 1): positions and
+velocities start at zero and nothing jumps, and the three stance feet always move together.
+The first cycle starts with {1,3,5} swinging.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from numbers import Real
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tgpso.gait.kinematics import (
+    UnreachableFootError,
+    body_feet_ik,
+    body_to_leg_frames,
+    legs_ik_xyz,
+)
+from tgpso.gait.params import GaitParams
+from tgpso.robot import DEFAULT_ROBOT, N_LEGS, TRIPOD_GROUPS, RobotGeometry
+
+__all__ = [
+    "DUTY_FACTOR",
+    "SWING_PROFILES",
+    "SwingProfile",
+    "foot_targets_body_m",
+    "foot_targets_body_m_batch",
+    "joint_targets_rad",
+    "joint_targets_rad_batch",
+    "nominal_joint_angles_rad",
+    "ramp_envelope",
+    "swing_mask",
+]
+
+FloatArray = NDArray[np.float64]
+SwingProfile = Literal["body-cycloid", "ground-cycloid"]
+SWING_PROFILES: tuple[SwingProfile, ...] = ("body-cycloid", "ground-cycloid")
+DUTY_FACTOR = 0.5
+"""Fraction of each cycle a foot spends in stance (tripod gait)."""
+
+_PROFILE_SIN_DIVISOR = {"body-cycloid": 2.0 * math.pi, "ground-cycloid": math.pi}
+
+
+def _leg_group() -> NDArray[np.intp]:
+    """Tripod group (0 = {1,3,5}, 1 = {2,4,6}) of each leg, shape (6,)."""
+    group = np.empty(N_LEGS, dtype=np.intp)
+    for g, legs in enumerate(TRIPOD_GROUPS):
+        group[list(legs)] = g
+    return group
+
+
+_LEG_GROUP = _leg_group()
+_IN_SECOND_TRIPOD = _LEG_GROUP == 1
+_CHUNK_ROWS = 4096
+"""(gait, time) samples per chunk in :func:`_joint_targets` (measured: 1k-8k all fine)."""
+
+
+def ramp_envelope(t_s: ArrayLike, step_frequency_hz: float, ramp_cycles: float = 1.0) -> FloatArray:
+    """Start-up envelope in [0, 1] at times t_s (s): raised cosine over ramp_cycles cycles."""
+    t = _check_times(t_s)
+    _check_ramp(ramp_cycles)
+    if ramp_cycles == 0:
+        return np.ones_like(t)
+    return _envelope(t * step_frequency_hz, ramp_cycles)
+
+
+def swing_mask(gait: GaitParams, t_s: ArrayLike) -> NDArray[np.bool_]:
+    """True where a leg is in swing, shape (T, 6); exactly half the cycle per leg.
+
+    Purely phase-based: during the ramp-in a "swinging" foot may lift by almost nothing.
+    """
+    t = _check_times(t_s)
+    phase = np.mod(t * gait.step_frequency_hz, 1.0)
+    first = phase < 0.5
+    return first[:, None] != _IN_SECOND_TRIPOD
+
+
+def foot_targets_body_m(
+    gait: GaitParams,
+    t_s: ArrayLike,
+    robot: RobotGeometry = DEFAULT_ROBOT,
+    ramp_cycles: float = 1.0,
+    *,
+    swing_profile: SwingProfile = "body-cycloid",
+) -> FloatArray:
+    """Foot-centre targets (m) in the body frame at times t_s (s), shape (T, 6, 3)."""
+    feet = foot_targets_body_m_batch([gait], t_s, robot, ramp_cycles, swing_profile=swing_profile)
+    return feet[0]
+
+
+def foot_targets_body_m_batch(
+    gaits: Sequence[GaitParams],
+    t_s: ArrayLike,
+    robot: RobotGeometry = DEFAULT_ROBOT,
+    ramp_cycles: float = 1.0,
+    *,
+    swing_profile: SwingProfile = "body-cycloid",
+) -> FloatArray:
+    """Foot-centre targets (m) for several gaits on one time grid (s), shape (B, T, 6, 3)."""
+    t = _check_times(t_s)
+    _check_ramp(ramp_cycles)
+    divisor = _sin_divisor(swing_profile)
+    theta = _gait_array(gaits)
+    length, height, freq = (theta[:, k, None] for k in range(3))  # (B, 1)
+    dx, dz = _leg_offsets(length, height, t[None, :] * freq, ramp_cycles, divisor)  # (B, T, 6)
+    nominal = robot.nominal_feet_body_m()
+    feet = np.empty((*dx.shape, 3))
+    feet[..., 0] = nominal[:, 0] + dx
+    feet[..., 1] = nominal[:, 1]
+    feet[..., 2] = nominal[:, 2] + dz
+    return feet
+
+
+def joint_targets_rad(
+    gait: GaitParams,
+    t_s: ArrayLike,
+    robot: RobotGeometry = DEFAULT_ROBOT,
+    ramp_cycles: float = 1.0,
+    *,
+    swing_profile: SwingProfile = "body-cycloid",
+) -> FloatArray:
+    """Joint targets (rad) at times t_s (s), shape (T, 18), leg-major (leg 1 coxa, femur,
+    tibia, leg 2 ...).
+
+    Raises :class:`~tgpso.gait.kinematics.UnreachableFootError` naming the leg, the time, the
+    target and the gait if any foot target is out of reach.
+    """
+    return _joint_targets([gait], t_s, robot, ramp_cycles, swing_profile, batched=False)[0]
+
+
+def joint_targets_rad_batch(
+    gaits: Sequence[GaitParams],
+    t_s: ArrayLike,
+    robot: RobotGeometry = DEFAULT_ROBOT,
+    ramp_cycles: float = 1.0,
+    *,
+    swing_profile: SwingProfile = "body-cycloid",
+) -> FloatArray:
+    """Joint targets (rad) for several gaits on one time grid (s), shape (B, T, 18).
+
+    The unreachable-target error names the gait at fault (see :func:`joint_targets_rad`).
+    """
+    return _joint_targets(list(gaits), t_s, robot, ramp_cycles, swing_profile, batched=True)
+
+
+def _joint_targets(
+    gaits: Sequence[GaitParams],
+    t_s: ArrayLike,
+    robot: RobotGeometry,
+    ramp_cycles: float,
+    swing_profile: str,
+    *,
+    batched: bool,
+) -> FloatArray:
+    """(B, T, 18) joint targets (rad).
+
+    Works through the flattened (gait, time) samples in chunks of ``_CHUNK_ROWS`` so that the
+    temporaries stay in cache (several times faster than whole-array NumPy for 20 x 7000).
+    """
+    t = _check_times(t_s)
+    _check_ramp(ramp_cycles)
+    divisor = _sin_divisor(swing_profile)
+    theta = _gait_array(gaits)
+    n_gaits, n_times = theta.shape[0], t.shape[0]
+    out = np.empty((n_gaits, n_times, N_LEGS, 3))
+    flat = out.reshape(n_gaits * n_times, N_LEGS, 3)
+    # Body-frame offsets (dx, 0, dz) rotated into each leg frame about z.
+    nominal = body_to_leg_frames(robot.nominal_feet_body_m(), robot)
+    az = robot.mount_azimuths_rad()
+    cos_az, sin_az = np.cos(az), np.sin(az)
+    for r0 in range(0, flat.shape[0], _CHUNK_ROWS):
+        rows = np.arange(r0, min(r0 + _CHUNK_ROWS, flat.shape[0]))
+        g_idx, t_idx = np.divmod(rows, n_times)
+        th = theta[g_idx]
+        dx, dz = _leg_offsets(
+            th[:, 0], th[:, 1], t[t_idx] * th[:, 2], ramp_cycles, divisor
+        )  # (n, 6)
+        x = nominal[:, 0] + cos_az * dx
+        y = nominal[:, 1] - sin_az * dx
+        z = nominal[:, 2] + dz
+        try:
+            legs_ik_xyz(x, y, z, robot, times_s=t[t_idx], out=flat[rows[0] : rows[-1] + 1])
+        except UnreachableFootError as err:
+            k = err.sample_index[0]
+            sample = (int(g_idx[k]), int(t_idx[k])) if batched else (int(t_idx[k]),)
+            raise UnreachableFootError(
+                leg_number=err.leg_number,
+                sample_index=sample,
+                time_s=err.time_s,
+                target_m=err.target_m,
+                reason=err.reason,
+                gait=gaits[int(g_idx[k])],
+            ) from None
+    return out.reshape(n_gaits, n_times, 3 * N_LEGS)
+
+
+def nominal_joint_angles_rad(robot: RobotGeometry = DEFAULT_ROBOT) -> FloatArray:
+    """Joint angles (rad) of the nominal standing pose, shape (18,), leg-major."""
+    return body_feet_ik(robot.nominal_feet_body_m(), robot).reshape(3 * N_LEGS)
+
+
+def _sin_divisor(swing_profile: str) -> float:
+    try:
+        return _PROFILE_SIN_DIVISOR[swing_profile]
+    except KeyError:
+        raise ValueError(
+            f"swing_profile: unknown {swing_profile!r}; expected one of {', '.join(SWING_PROFILES)}"
+        ) from None
+
+
+def _leg_offsets(
+    length_m: FloatArray,
+    height_m: FloatArray,
+    cycles: FloatArray,
+    ramp_cycles: float,
+    sin_divisor: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Fore-aft offset and lift (m) of every foot, shapes S + (6,).
+
+    Inputs broadcast to one shape S: stride L (m), lift H (m) and cycles t f elapsed.  Both
+    tripods share one progress p in [0, 1) through the current half cycle; tripod {1,3,5}
+    swings while the phase (t f mod 1) is below 0.5, tripod {2,4,6} the rest of the cycle.
+    """
+    phase = np.mod(cycles, 1.0)
+    first = phase < 0.5
+    p = 2.0 * phase - np.where(first, 0.0, 1.0)
+    ang = 2.0 * np.pi * p
+    x_swing = length_m * (-0.25 + 0.5 * (p - np.sin(ang) / sin_divisor))
+    x_stance = length_m * (0.25 - 0.5 * p)
+    z_swing = (0.5 * height_m) * (1.0 - np.cos(ang))
+    if ramp_cycles > 0:
+        env = _envelope(cycles, ramp_cycles)
+        x_swing, x_stance, z_swing = x_swing * env, x_stance * env, z_swing * env
+    # Per tripod (last axis: {1,3,5}, {2,4,6}), then gathered to the six legs.
+    x = np.stack([np.where(first, x_swing, x_stance), np.where(first, x_stance, x_swing)], -1)
+    z = np.stack([np.where(first, z_swing, 0.0), np.where(first, 0.0, z_swing)], -1)
+    return x[..., _LEG_GROUP], z[..., _LEG_GROUP]
+
+
+def _envelope(cycles: FloatArray, ramp_cycles: float) -> FloatArray:
+    """Raised-cosine ramp 0 -> 1 over ramp_cycles (> 0) cycles, then 1."""
+    c = np.minimum(cycles / ramp_cycles, 1.0)
+    return 0.5 * (1.0 - np.cos(np.pi * c))
+
+
+def _gait_array(gaits: Sequence[GaitParams]) -> FloatArray:
+    if len(gaits) == 0:
+        raise ValueError("gaits: need at least one gait")
+    for g in gaits:
+        if not isinstance(g, GaitParams):
+            raise ValueError(f"gaits: expected GaitParams, got {type(g).__name__}")
+    return np.array([g.as_tuple() for g in gaits], dtype=np.float64)
+
+
+def _check_times(t_s: ArrayLike) -> FloatArray:
+    t = np.asarray(t_s, dtype=np.float64)
+    if t.ndim != 1:
+        raise ValueError(f"t_s: expected a 1-D array of times in s, got shape {t.shape}")
+    if not np.all(np.isfinite(t)) or (t.size and t.min() < 0):
+        raise ValueError("t_s: times must be finite and non-negative (s)")
+    return t
+
+
+def _check_ramp(ramp_cycles: float) -> None:
+    ok = isinstance(ramp_cycles, Real) and not isinstance(ramp_cycles, bool)
+    if not (ok and math.isfinite(ramp_cycles) and ramp_cycles >= 0):
+        raise ValueError(f"ramp_cycles: must be a finite number >= 0, got {ramp_cycles!r}")

@@ -1,0 +1,218 @@
+"""Objectives -> reward -> fitness, returned with every named term (SPEC section 5).
+
+speed      = clip((v - v_min) / (v_max - v_min), 0, 1)
+stability  = w1 exp(-sigma_z / sigma_max) + w2 D (1 - min(eps/mu, cap))
+efficiency = clip(1 - (COT - COT_min) / (COT_max - COT_min), 0, 1)
+reward F   = lambda . (speed, stability, efficiency) - penalty, in [0, 1]
+fitness    = exp(-alpha F)  (what the optimizers minimise)
+
+A metric that is NaN scores 0 in its term (an infinite COT scores 0 as well), so a broken
+measurement can never look good.  A failed evaluation has reward 0 and fitness 1.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+from tgpso.metrics.summary import Metrics
+from tgpso.terrain.weights import ObjectiveWeights
+
+_SUM_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class RewardConstants:
+    """Normalisation constants of the objectives; ``version`` is recorded with every result.
+
+    PLACEHOLDER values of the order the SPEC prototype measured (sigma_z p95 about 5 mm, COT
+    p1 about 0.2, p90 of walking gaits about 1.5); to be measured on a space-filling sample of
+    the gait box and frozen under a new version.
+    """
+
+    version: str = "placeholder-0"
+    v_min_mps: float = 0.0
+    v_max_mps: float = 0.5
+    sigma_max_m: float = 0.005
+    w_sigma: float = 0.5
+    """w1: weight of the COM-height term inside stability."""
+    w_margin: float = 0.5
+    """w2: weight of the support-margin term inside stability."""
+    cv_cap: float = 0.5
+    """Cap on eps/mu in the force-balance factor."""
+    cot_min: float = 0.2
+    cot_max: float = 1.5
+    alpha: float = 2.5
+    """Convergence constant of fitness = exp(-alpha F)."""
+
+    def __post_init__(self) -> None:
+        if not self.version:
+            raise ValueError("reward constants: version must be a non-empty string")
+        checks = {
+            "v_max_mps > v_min_mps": self.v_max_mps > self.v_min_mps,
+            "sigma_max_m > 0": self.sigma_max_m > 0,
+            "w_sigma, w_margin >= 0": self.w_sigma >= 0 and self.w_margin >= 0,
+            "w_sigma + w_margin == 1": abs(self.w_sigma + self.w_margin - 1.0) <= _SUM_TOL,
+            "0 < cv_cap <= 1": 0 < self.cv_cap <= 1,
+            "cot_max > cot_min >= 0": self.cot_max > self.cot_min >= 0,
+            "alpha > 0": self.alpha > 0,
+        }
+        failed = [rule for rule, ok in checks.items() if not ok]
+        if failed:
+            raise ValueError(f"reward constants: need {'; '.join(failed)}")
+
+
+DEFAULT_CONSTANTS = RewardConstants()
+
+
+@dataclass(frozen=True)
+class ViolationPolicy:
+    """How constraint violations lower the reward (a configuration choice, SPEC section 5).
+
+    "subtract": reward = max(0, raw - penalty_per_violation x number of violations);
+    "zero": any violation sets the reward to 0; "ignore": violations are only recorded.
+    The default 0.5 per violation puts a violating gait below nearly every valid walking gait
+    while keeping a gradient towards fewer violations.
+    """
+
+    mode: Literal["subtract", "zero", "ignore"] = "subtract"
+    penalty_per_violation: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.mode not in ("subtract", "zero", "ignore"):
+            raise ValueError(f"violation policy: mode must be subtract, zero or ignore, "
+                             f"got {self.mode!r}")
+        if not self.penalty_per_violation >= 0:
+            raise ValueError("violation policy: penalty_per_violation must be >= 0")
+
+    def penalty(self, raw_reward: float, n_violations: int) -> float:
+        """The amount taken off ``raw_reward``; never more than the reward itself."""
+        if n_violations == 0 or self.mode == "ignore":
+            return 0.0
+        if self.mode == "zero":
+            return raw_reward
+        return min(raw_reward, self.penalty_per_violation * n_violations)
+
+
+DEFAULT_POLICY = ViolationPolicy()
+
+
+@dataclass(frozen=True)
+class RewardResult:
+    """The reward of one evaluation with all its named terms."""
+
+    speed_score: float
+    stability_score: float
+    stability_sigma_term: float
+    """exp(-sigma_z / sigma_max)."""
+    stability_balance_factor: float
+    """1 - min(eps/mu, cap)."""
+    stability_margin_term: float
+    """D x balance factor."""
+    efficiency_score: float
+    weights: ObjectiveWeights | None
+    """The lambdas used; None for a failed evaluation that never got a terrain class."""
+    raw_reward: float
+    """Weighted sum of the three scores, before the violation penalty."""
+    penalty: float
+    reward: float
+    """F = raw_reward - penalty, in [0, 1]."""
+    fitness: float
+    """exp(-alpha F), in [exp(-alpha), 1]; minimised by the optimizers."""
+    violations: tuple[str, ...]
+    failed: bool
+    failure_reason: str | None
+    constants_version: str
+
+    def to_dict(self) -> dict[str, object]:
+        """Flat JSON-ready dict; weights as lambda_speed/lambda_stability/lambda_efficiency."""
+        record = dataclasses.asdict(self)
+        weights = record.pop("weights")
+        for name in ("speed", "stability", "efficiency"):
+            record[f"lambda_{name}"] = None if weights is None else weights[name]
+        record["violations"] = list(self.violations)
+        return record
+
+
+def _clip01(value: float) -> float:
+    """Clip to [0, 1]; NaN gives 0."""
+    return 0.0 if math.isnan(value) else min(max(value, 0.0), 1.0)
+
+
+def speed_score(speed_mps: float, constants: RewardConstants = DEFAULT_CONSTANTS) -> float:
+    """clip((v - v_min) / (v_max - v_min), 0, 1) for forward speed v (m/s)."""
+    span = constants.v_max_mps - constants.v_min_mps
+    return _clip01((speed_mps - constants.v_min_mps) / span)
+
+
+def stability_terms(com_z_std_m: float, support_margin: float, force_balance_cv: float,
+                    constants: RewardConstants = DEFAULT_CONSTANTS) -> tuple[float, float, float]:
+    """(sigma_term, balance_factor, score) of the stability objective.
+
+    sigma_z in metres, D normalised in [0, 1], eps/mu dimensionless (NaN counts as the cap).
+    """
+    sigma_term = 0.0 if math.isnan(com_z_std_m) else math.exp(-com_z_std_m / constants.sigma_max_m)
+    cv = constants.cv_cap if math.isnan(force_balance_cv) else force_balance_cv
+    balance = 1.0 - min(max(cv, 0.0), constants.cv_cap)
+    score = constants.w_sigma * sigma_term + constants.w_margin * _clip01(support_margin) * balance
+    return sigma_term, balance, score
+
+
+def efficiency_score(cot: float, constants: RewardConstants = DEFAULT_CONSTANTS) -> float:
+    """clip(1 - (COT - COT_min) / (COT_max - COT_min), 0, 1); infinite COT gives 0."""
+    if math.isinf(cot):
+        return 0.0
+    return _clip01(1.0 - (cot - constants.cot_min) / (constants.cot_max - constants.cot_min))
+
+
+def fitness_from_reward(reward: float, alpha: float = DEFAULT_CONSTANTS.alpha) -> float:
+    """exp(-alpha F): 1 for F = 0, decreasing in F."""
+    return math.exp(-alpha * reward)
+
+
+def compute_reward(metrics: Metrics, weights: ObjectiveWeights, violations: tuple[str, ...] = (),
+                   constants: RewardConstants = DEFAULT_CONSTANTS,
+                   policy: ViolationPolicy = DEFAULT_POLICY) -> RewardResult:
+    """Reward and fitness of measured metrics under terrain weights and recorded violations."""
+    speed = speed_score(metrics.speed_mps, constants)
+    sigma_term, balance, stability = stability_terms(
+        metrics.com_z_std_m, metrics.support_margin, metrics.force_balance_cv, constants)
+    efficiency = efficiency_score(metrics.cot, constants)
+    raw = _clip01(weights.speed * speed + weights.stability * stability
+                  + weights.efficiency * efficiency)
+    penalty = policy.penalty(raw, len(violations))
+    reward = max(raw - penalty, 0.0)
+    return RewardResult(
+        speed_score=speed,
+        stability_score=stability,
+        stability_sigma_term=sigma_term,
+        stability_balance_factor=balance,
+        stability_margin_term=_clip01(metrics.support_margin) * balance,
+        efficiency_score=efficiency,
+        weights=weights,
+        raw_reward=raw,
+        penalty=penalty,
+        reward=reward,
+        fitness=fitness_from_reward(reward, constants.alpha),
+        violations=tuple(violations),
+        failed=False,
+        failure_reason=None,
+        constants_version=constants.version,
+    )
+
+
+def failed_reward(reason: str, weights: ObjectiveWeights | None = None,
+                  violations: tuple[str, ...] = (),
+                  constants: RewardConstants = DEFAULT_CONSTANTS) -> RewardResult:
+    """The result of an evaluation that failed (NaN, instability, ...): reward 0, fitness 1."""
+    if not reason:
+        raise ValueError("reward: a failed evaluation needs a reason")
+    return RewardResult(
+        speed_score=0.0, stability_score=0.0, stability_sigma_term=0.0,
+        stability_balance_factor=0.0, stability_margin_term=0.0, efficiency_score=0.0,
+        weights=weights, raw_reward=0.0, penalty=0.0, reward=0.0, fitness=1.0,
+        violations=tuple(violations), failed=True, failure_reason=reason,
+        constants_version=constants.version,
+    )

@@ -1,0 +1,86 @@
+"""Throughput of the simulator, measured in one run (SPEC section 9, issue 2's benchmark).
+
+- raw_steps_per_s: MuJoCo's own C rollout loop on the walking model (same controls as the
+  evaluator, one thread, no Python in the loop): the ceiling for one thread.
+- python_steps_per_s: a plain Python loop of mj_step with the controls set each step.
+- eval_steps_per_s_N: the whole evaluator (joint targets, rollouts in N threads, signals,
+  metrics, reward) on a batch of gaits, in physics steps per wall-clock second.
+- batch_wall_s: wall time of that batch with the most threads.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+from scipy.stats import qmc
+
+from tgpso.gait.params import BOUNDS, GaitParams
+from tgpso.model.terrains import TerrainParams
+from tgpso.sim.evaluate import Evaluator, EvaluatorSettings
+
+
+def sample_gaits(n: int, seed: int = 0) -> list[GaitParams]:
+    """n gaits spread over the search box by a scrambled Latin hypercube."""
+    lo, hi = np.array(BOUNDS).T
+    x = qmc.scale(qmc.LatinHypercube(d=3, rng=np.random.default_rng(seed)).random(n), lo, hi)
+    return [GaitParams.from_tuple(row.tolist()) for row in x]
+
+
+def _best_of(repeats: int, fn) -> float:  # type: ignore[no-untyped-def]
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def run_benchmark(
+    terrain: TerrainParams,
+    n_gaits: int = 20,
+    threads: Sequence[int] = (1, 2),
+    repeats: int = 3,
+    settings: EvaluatorSettings | None = None,
+) -> dict[str, float | int | str]:
+    """Measure the figures above; best of ``repeats`` for each."""
+    gaits = sample_gaits(n_gaits)
+    # One evaluator alive at a time: an idle rollout pool must not compete for the cores.
+    with Evaluator(terrain, settings, nthread=1) as first:
+        steps = n_gaits * first.n_steps
+        ctrl, _ = first.controls(gaits)
+        raw_s = _best_of(repeats, lambda: first.runner.run(first.initial_state, ctrl))
+        py_s = _python_loop_s(first, ctrl[0])
+        out: dict[str, float | int | str] = {
+            "terrain": terrain.name,
+            "n_gaits": n_gaits,
+            "steps_per_rollout": first.n_steps,
+            "dt_s": first.dt_s,
+            "raw_steps_per_s": steps / raw_s,
+            "python_steps_per_s": first.n_steps / py_s,
+        }
+    wall = {}
+    for n in threads:
+        with Evaluator(terrain, settings, nthread=n) as e:
+            wall[n] = _best_of(repeats, lambda e=e: e.evaluate(gaits))
+        out[f"eval_steps_per_s_{n}"] = steps / wall[n]
+    top = max(threads)
+    out[f"batch{n_gaits}_wall_s"] = wall[top]
+    out["eval_over_raw_1"] = float(out[f"eval_steps_per_s_{threads[0]}"]) / float(
+        out["raw_steps_per_s"])
+    if len(threads) > 1:
+        out[f"speedup_{top}_over_{threads[0]}"] = wall[threads[0]] / wall[top]
+    return out
+
+
+def _python_loop_s(evaluator: Evaluator, ctrl: np.ndarray) -> float:
+    model = evaluator.scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, evaluator.initial_state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    t0 = time.perf_counter()
+    for row in ctrl:
+        data.ctrl[:] = row
+        mujoco.mj_step(model, data)
+    return time.perf_counter() - t0

@@ -1,0 +1,151 @@
+"""Batched open-loop rollouts in MuJoCo's C rollout module, multithreaded, preallocated.
+
+``BatchRunner`` owns one compiled scene, one MjData per thread and a persistent thread pool.
+It rolls out any number of control sequences from given full-physics states and returns the
+recorded sensor traces; it knows nothing of gaits, so closed-loop walking (a later issue) can
+call it one gait cycle at a time and continue from the returned states.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from tgpso.model.hexapod import SENSOR_LAYOUT
+from tgpso.model.scene import Scene
+from tgpso.sim.signals import Signals
+
+STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+
+@dataclass(frozen=True)
+class RolloutOutput:
+    """Raw rollout arrays: state after each step and sensors computed during each step."""
+
+    state: np.ndarray
+    """(B, nstep, nstate) full physics state after step k (column 0 is time)."""
+    sensordata: np.ndarray
+    """(B, nstep, nsensordata) sensors computed during step k, i.e. at time k dt."""
+
+
+def get_state(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    state = np.empty(mujoco.mj_stateSize(model, STATE_SPEC))
+    mujoco.mj_getState(model, data, state, STATE_SPEC)
+    return state
+
+
+class SettleError(RuntimeError):
+    """The robot could not even stand still on this terrain with these settings."""
+
+
+def settled_state(scene: Scene, settle_s: float) -> np.ndarray:
+    """Full physics state after standing still for ``settle_s`` (time reset to 0).
+
+    Raises SettleError if MuJoCo reports an instability while standing (e.g. a contact
+    stiffness too high for the time step)."""
+    model = scene.model
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    for _ in range(round(settle_s / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    bad = data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+    if bad or not np.isfinite(data.qpos).all():
+        raise SettleError(
+            f"unstable while standing on {scene.terrain.name!r} at dt = "
+            f"{model.opt.timestep:g} s (kp = {scene.terrain.stiffness_n_per_m:g} N/m): "
+            "use a smaller --dt"
+        )
+    data.time = 0.0
+    return get_state(model, data)
+
+
+class BatchRunner:
+    """Run many open-loop rollouts of one scene in ``nthread`` threads."""
+
+    def __init__(self, scene: Scene, nthread: int = 1) -> None:
+        if nthread < 1:
+            raise ValueError("runner: nthread must be >= 1")
+        self.scene = scene
+        self.nthread = nthread
+        self._datas = [mujoco.MjData(scene.model) for _ in range(nthread)]
+        self._pool = rollout.Rollout(nthread=nthread if nthread > 1 else 0)
+        self._buffers: dict[tuple[int, int], RolloutOutput] = {}
+
+    def close(self) -> None:
+        self._pool.close()
+
+    def __enter__(self) -> BatchRunner:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _output(self, nroll: int, nstep: int) -> RolloutOutput:
+        key = (nroll, nstep)
+        if key not in self._buffers:
+            model = self.scene.model
+            nstate = mujoco.mj_stateSize(model, STATE_SPEC)
+            self._buffers = {
+                key: RolloutOutput(
+                    np.empty((nroll, nstep, nstate)), np.empty((nroll, nstep, model.nsensordata))
+                )
+            }
+        return self._buffers[key]
+
+    def run(self, initial_state: np.ndarray, control: np.ndarray) -> RolloutOutput:
+        """Roll out ``control`` (B, nstep, nu) from ``initial_state`` (B, nstate) or (nstate,).
+
+        The returned arrays are reused by the next call of the same shape: copy what you keep.
+        """
+        control = np.ascontiguousarray(control, dtype=np.float64)
+        nroll, nstep, nu = control.shape
+        if nu != self.scene.model.nu:
+            raise ValueError(f"runner: control has {nu} channels, the model {self.scene.model.nu}")
+        init = np.ascontiguousarray(
+            np.broadcast_to(initial_state, (nroll, initial_state.shape[-1]))
+        )
+        out = self._output(nroll, nstep)
+        chunk = max(1, math.ceil(nroll / (4 * self.nthread)))
+        self._pool.rollout(
+            self.scene.model,
+            self._datas,
+            init,
+            control,
+            nstep=nstep,
+            state=out.state,
+            sensordata=out.sensordata,
+            chunk_size=chunk,
+        )
+        return out
+
+
+def signals_from_sensordata(sensordata: np.ndarray, dt_s: float, foot_radius_m: float) -> Signals:
+    """Split one rollout's (nstep, nsensordata) block into named Signals (views)."""
+    nstep = sensordata.shape[0]
+    fields: dict[str, np.ndarray] = {}
+    col = 0
+    for name, shape in SENSOR_LAYOUT:
+        width = int(np.prod(shape))
+        fields[name] = sensordata[:, col : col + width].reshape((nstep, *shape))
+        col += width
+    if col != sensordata.shape[1]:
+        raise ValueError(f"runner: sensor layout covers {col} of {sensordata.shape[1]} values")
+    return Signals(
+        dt_s=dt_s, time_s=np.arange(nstep) * dt_s, foot_radius_m=foot_radius_m, **fields
+    )
+
+
+def rollout_failure(state: np.ndarray, sensordata: np.ndarray) -> str | None:
+    """Why a rollout failed ("nan", "diverged"), or None.  MuJoCo resets a diverging
+    simulation to its initial state, which shows as time jumping backwards."""
+    if not (np.isfinite(state).all() and np.isfinite(sensordata).all()):
+        return "nan: non-finite state or sensor values"
+    t = state[:, 0]
+    if np.any(np.diff(t) <= 0):
+        k = int(np.argmax(np.diff(t) <= 0)) + 1
+        return f"diverged: MuJoCo reset the simulation at step {k} (instability warning)"
+    return None

@@ -1,0 +1,31 @@
+"""Terrain: mean stance sinkage -> terrain class -> reward weights; threshold calibration."""
+
+from tgpso.terrain.calibrate import (
+    CALIBRATED_THRESHOLDS,
+    read_thresholds,
+    thresholds_from_reference,
+    write_thresholds,
+)
+from tgpso.terrain.classify import (
+    PAPER_THRESHOLDS,
+    PAPER_THRESHOLDS_MM,
+    TERRAIN_CLASSES,
+    Thresholds,
+    classify,
+)
+from tgpso.terrain.weights import TERRAIN_WEIGHTS, ObjectiveWeights, weights_for
+
+__all__ = [
+    "CALIBRATED_THRESHOLDS",
+    "PAPER_THRESHOLDS",
+    "PAPER_THRESHOLDS_MM",
+    "TERRAIN_CLASSES",
+    "TERRAIN_WEIGHTS",
+    "ObjectiveWeights",
+    "Thresholds",
+    "classify",
+    "read_thresholds",
+    "thresholds_from_reference",
+    "weights_for",
+    "write_thresholds",
+]

@@ -1,0 +1,43 @@
+"""Builder of synthetic Signals for the metrics tests: a robot standing still on flat ground
+unless a test overrides some traces."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from tgpso.robot import DEFAULT_ROBOT, N_LEGS
+from tgpso.sim.signals import Signals
+
+
+def build_signals(n_steps: int = 1000, dt_s: float = 1e-3, **overrides: np.ndarray) -> Signals:
+    """Signals of ``n_steps`` samples; every trace not in ``overrides`` is a still, level robot
+    at its standing height with all six feet on the ground, evenly loaded, joints at rest."""
+    robot = DEFAULT_ROBOT
+    body = np.array([0.0, 0.0, robot.stand_height_m])
+    feet = robot.nominal_feet_body_m() + body
+    traces: dict[str, np.ndarray] = {
+        "time_s": np.arange(n_steps) * dt_s,
+        "com_pos_m": np.tile(body, (n_steps, 1)),
+        "body_pos_m": np.tile(body, (n_steps, 1)),
+        "body_quat": np.tile([1.0, 0.0, 0.0, 0.0], (n_steps, 1)),
+        "body_gyro_radps": np.zeros((n_steps, 3)),
+        "body_acc_mps2": np.tile([0.0, 0.0, 9.81], (n_steps, 1)),
+        "foot_pos_m": np.tile(feet, (n_steps, 1, 1)),
+        "foot_force_n": np.full((n_steps, N_LEGS), robot.weight_n / N_LEGS),
+        "joint_pos_rad": np.zeros((n_steps, 18)),
+        "joint_vel_radps": np.zeros((n_steps, 18)),
+        "joint_torque_nm": np.zeros((n_steps, 18)),
+    }
+    unknown = set(overrides) - set(traces)
+    if unknown:
+        raise KeyError(f"unknown traces {sorted(unknown)}")
+    traces.update(overrides)
+    return Signals(dt_s=dt_s, foot_radius_m=robot.leg.foot_radius_m, **traces)
+
+
+@pytest.fixture
+def make_signals() -> Callable[..., Signals]:
+    return build_signals

@@ -1,0 +1,63 @@
+"""Batched rollouts: bit-identical to a plain mj_step loop and across thread counts."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from tgpso.gait.params import GaitParams
+from tgpso.sim.evaluate import Evaluator
+from tgpso.sim.runner import STATE_SPEC, BatchRunner, rollout_failure, signals_from_sensordata
+
+GAITS = [GaitParams(0.18, 0.07, 1.0), GaitParams(0.3, 0.03, 2.0), GaitParams(0.05, 0.15, 0.6)]
+
+
+def test_rollout_equals_a_python_step_loop(rock_evaluator: Evaluator) -> None:
+    ev = rock_evaluator
+    ctrl, _ = ev.controls(GAITS[:1])
+    ctrl = ctrl[:, :500]
+    out = ev.runner.run(ev.initial_state, ctrl)
+    m = ev.scene.model
+    d = mujoco.MjData(m)
+    mujoco.mj_setState(m, d, ev.initial_state, STATE_SPEC)
+    for k in range(ctrl.shape[1]):
+        d.ctrl[:] = ctrl[0, k]
+        mujoco.mj_step(m, d)
+    state = np.empty(mujoco.mj_stateSize(m, STATE_SPEC))
+    mujoco.mj_getState(m, d, state, STATE_SPEC)
+    np.testing.assert_array_equal(out.state[0, -1], state)
+
+
+def test_one_and_two_threads_give_identical_bits(rock_evaluator: Evaluator) -> None:
+    ev = rock_evaluator
+    ctrl, _ = ev.controls(GAITS)
+    ctrl = ctrl[:, :800]
+    two = ev.runner.run(ev.initial_state, ctrl)
+    s2, d2 = two.state.copy(), two.sensordata.copy()
+    with BatchRunner(ev.scene, 1) as one_runner:
+        one = one_runner.run(ev.initial_state, ctrl)
+        np.testing.assert_array_equal(one.state, s2)
+        np.testing.assert_array_equal(one.sensordata, d2)
+
+
+def test_sensor_sample_k_is_the_state_at_time_k_dt(rock_evaluator: Evaluator) -> None:
+    ev = rock_evaluator
+    ctrl, _ = ev.controls(GAITS[:1])
+    out = ev.runner.run(ev.initial_state, ctrl[:, :50])
+    sig = signals_from_sensordata(out.sensordata[0], ev.dt_s, 0.03)
+    # body position sensor at sample k+1 equals qpos[0:3] of the state after step k
+    np.testing.assert_allclose(sig.body_pos_m[1:], out.state[0, :-1, 1:4], atol=1e-12)
+    assert sig.time_s[0] == 0.0 and out.state[0, 0, 0] == ev.dt_s
+
+
+def test_non_finite_and_reset_rollouts_are_recognised() -> None:
+    state = np.tile(np.arange(5.0)[:, None], (1, 3)) * 0.001
+    state[:, 0] = np.arange(5) * 0.001
+    sens = np.zeros((5, 2))
+    assert rollout_failure(state, sens) is None
+    reset = state.copy()
+    reset[3, 0] = 0.0
+    assert rollout_failure(reset, sens).startswith("diverged")
+    bad = sens.copy()
+    bad[2, 1] = np.nan
+    assert rollout_failure(state, bad).startswith("nan")
