@@ -8,7 +8,6 @@ import pytest
 
 from tgpso.metrics import Metrics
 from tgpso.reward import (
-    DEFAULT_CONSTANTS,
     RewardConstants,
     ViolationPolicy,
     compute_reward,
@@ -19,6 +18,9 @@ from tgpso.reward import (
     stability_terms,
 )
 from tgpso.terrain import ObjectiveWeights, weights_for
+
+# Hand-computed cases use these round constants, not the frozen (measured) defaults.
+HAND = RewardConstants(version="hand", sigma_max_m=0.005, cot_min=0.2, cot_max=1.5)
 
 
 def metrics(**change: float) -> Metrics:
@@ -39,7 +41,7 @@ def test_speed_score(v: float, expected: float) -> None:
 
 
 def test_stability_terms() -> None:
-    sigma_term, balance, score = stability_terms(0.005, 0.8, 0.3)
+    sigma_term, balance, score = stability_terms(0.005, 0.8, 0.3, HAND)
     assert sigma_term == pytest.approx(math.exp(-1.0))
     assert balance == pytest.approx(0.7)
     assert score == pytest.approx(0.5 * math.exp(-1.0) + 0.5 * 0.8 * 0.7)
@@ -53,7 +55,7 @@ def test_stability_terms() -> None:
                                                (9.0, 0.0), (float("inf"), 0.0),
                                                (float("nan"), 0.0)])
 def test_efficiency_score(cot: float, expected: float) -> None:
-    assert efficiency_score(cot) == pytest.approx(expected)
+    assert efficiency_score(cot, HAND) == pytest.approx(expected)
 
 
 @pytest.mark.parametrize(("reward", "fitness"), [(0.66, 0.192), (0.71, 0.169), (0.0, 1.0),
@@ -63,7 +65,7 @@ def test_fitness_matches_the_paper(reward: float, fitness: float) -> None:
 
 
 def test_reward_is_the_weighted_sum_with_named_terms() -> None:
-    result = compute_reward(metrics(), weights_for("rock"))
+    result = compute_reward(metrics(), weights_for("rock"), constants=HAND)
     stability = 0.5 * 1.0 + 0.5 * 0.6 * 0.8
     assert result.speed_score == pytest.approx(0.5)
     assert result.stability_score == pytest.approx(stability)
@@ -76,7 +78,7 @@ def test_reward_is_the_weighted_sum_with_named_terms() -> None:
     assert result.reward == result.raw_reward
     assert result.fitness == pytest.approx(math.exp(-2.5 * expected))
     assert not result.failed and result.violations == ()
-    assert result.constants_version == DEFAULT_CONSTANTS.version
+    assert result.constants_version == HAND.version
     record = result.to_dict()
     assert record["lambda_stability"] == 0.5 and record["violations"] == []
 
@@ -121,7 +123,7 @@ def test_reward_stays_in_unit_interval() -> None:
 @pytest.mark.parametrize(
     "change",
     [dict(version=""), dict(v_max_mps=0.0), dict(sigma_max_m=0.0), dict(w_sigma=0.7),
-     dict(cot_min=2.0), dict(alpha=0.0), dict(cv_cap=0.0)],
+     dict(cot_min=3.0), dict(alpha=0.0), dict(cv_cap=0.0)],
 )
 def test_constants_validated(change: dict[str, object]) -> None:
     with pytest.raises(ValueError, match="reward constants"):

@@ -27,23 +27,26 @@ _SUM_TOL = 1e-9
 class RewardConstants:
     """Normalisation constants of the objectives; ``version`` is recorded with every result.
 
-    PLACEHOLDER values of the order the SPEC prototype measured (sigma_z p95 about 5 mm, COT
-    p1 about 0.2, p90 of walking gaits about 1.5); to be measured on a space-filling sample of
-    the gait box and frozen under a new version.
+    Version "1" was read off a survey of the search box (``tgpso calibrate --survey 200
+    --seed 1``: 200 Latin-hypercube gaits on each of rock, sand and clay, stored in
+    docs/calibration-survey.json) so that each term spans the walking gaits (v > 0.1 m/s):
+    sigma_max ~ p95 of their sigma_z (5.8 mm -> 0.006 m: the sigma term spans 0.36-0.97),
+    COT_min ~ p1 (0.29-0.32 -> 0.3) and COT_max ~ p90 (2.70-2.74 -> 2.7) of their COT.
+    The paper gives none of these; SPEC section 5 asks for exactly this procedure.
     """
 
-    version: str = "placeholder-0"
+    version: str = "1"
     v_min_mps: float = 0.0
     v_max_mps: float = 0.5
-    sigma_max_m: float = 0.005
+    sigma_max_m: float = 0.006
     w_sigma: float = 0.5
     """w1: weight of the COM-height term inside stability."""
     w_margin: float = 0.5
     """w2: weight of the support-margin term inside stability."""
     cv_cap: float = 0.5
     """Cap on eps/mu in the force-balance factor."""
-    cot_min: float = 0.2
-    cot_max: float = 1.5
+    cot_min: float = 0.3
+    cot_max: float = 2.7
     alpha: float = 2.5
     """Convergence constant of fitness = exp(-alpha F)."""
 

@@ -82,3 +82,13 @@ def test_softer_ground_sinks_more_under_the_same_gait() -> None:
         kp = resolve_terrain(name).stiffness_n_per_m
         assert 0.3 * load_n / kp < sinkage[name] < 3 * load_n / kp
     assert np.isfinite(list(sinkage.values())).all()
+
+
+def test_frozen_calibration_matches_a_fresh_measurement() -> None:
+    """The default thresholds' references are reproduced by simulation (1 %)."""
+    from tgpso.experiments.calibration import reference_sinkage_m
+    from tgpso.terrain.calibrate import MEASURED_REFERENCE_SINKAGE_M
+
+    fresh = reference_sinkage_m()
+    for name, frozen in MEASURED_REFERENCE_SINKAGE_M.items():
+        assert fresh[name] == pytest.approx(frozen, rel=0.01)

@@ -10,6 +10,7 @@ import pytest
 
 from tgpso.terrain import (
     CALIBRATED_THRESHOLDS,
+    MEASURED_REFERENCE_SINKAGE_M,
     Thresholds,
     classify,
     read_thresholds,
@@ -25,12 +26,12 @@ def test_thresholds_at_geometric_means() -> None:
     assert got.source
 
 
-def test_placeholder_default_is_from_the_spec_prototype() -> None:
-    assert CALIBRATED_THRESHOLDS.sand_m == pytest.approx(math.sqrt(0.015e-3 * 0.05e-3))
-    assert CALIBRATED_THRESHOLDS.clay_m == pytest.approx(math.sqrt(0.05e-3 * 0.25e-3))
-    assert "PLACEHOLDER" in CALIBRATED_THRESHOLDS.source
-    refs = (0.015e-3, 0.05e-3, 0.25e-3)
-    assert [classify(v, CALIBRATED_THRESHOLDS) for v in refs] == ["rock", "sand", "clay"]
+def test_default_thresholds_separate_their_own_references() -> None:
+    refs = MEASURED_REFERENCE_SINKAGE_M
+    assert CALIBRATED_THRESHOLDS.sand_m == pytest.approx(math.sqrt(refs["rock"] * refs["sand"]))
+    assert CALIBRATED_THRESHOLDS.clay_m == pytest.approx(math.sqrt(refs["sand"] * refs["clay"]))
+    assert [classify(refs[k], CALIBRATED_THRESHOLDS) for k in ("rock", "sand", "clay")] == [
+        "rock", "sand", "clay"]
 
 
 @pytest.mark.parametrize(

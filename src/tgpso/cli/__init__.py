@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from tgpso import __version__
 from tgpso.cli.common import UsageError
 
-COMMANDS = ("evaluate", "model", "terrains", "bench", "optimize")
+COMMANDS = ("evaluate", "model", "terrains", "calibrate", "bench", "optimize")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -2,6 +2,7 @@
 
 from tgpso.terrain.calibrate import (
     CALIBRATED_THRESHOLDS,
+    MEASURED_REFERENCE_SINKAGE_M,
     read_thresholds,
     thresholds_from_reference,
     write_thresholds,
@@ -17,6 +18,7 @@ from tgpso.terrain.weights import TERRAIN_WEIGHTS, ObjectiveWeights, weights_for
 
 __all__ = [
     "CALIBRATED_THRESHOLDS",
+    "MEASURED_REFERENCE_SINKAGE_M",
     "PAPER_THRESHOLDS",
     "PAPER_THRESHOLDS_MM",
     "TERRAIN_CLASSES",

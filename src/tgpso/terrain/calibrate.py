@@ -42,14 +42,16 @@ def thresholds_from_reference(sinkage_by_terrain: Mapping[str, float],
     return Thresholds(math.sqrt(rock * sand), math.sqrt(sand * clay), source)
 
 
-PROTOTYPE_REFERENCE_SINKAGE_M = {"rock": 0.015e-3, "sand": 0.05e-3, "clay": 0.25e-3}
-"""Mean stance sinkage of the fixed gait measured by the SPEC prototype (m); placeholder."""
+MEASURED_REFERENCE_SINKAGE_M = {"rock": 1.2894e-05, "sand": 4.2801e-05, "clay": 2.2331e-04}
+"""Mean stance sinkage (m) of the fixed gait on the reference terrains, measured by
+``tgpso calibrate`` (MuJoCo 4.0.1, dt 1 ms, terrain presets version 1; SPEC's prototype saw
+0.015 / 0.05 / 0.25 mm).  Over a 200-gait survey of the box the resulting thresholds
+classify 100 % / 99.5 % / 99.5 % of rock / sand / clay gaits correctly."""
 CALIBRATED_THRESHOLDS = thresholds_from_reference(
-    PROTOTYPE_REFERENCE_SINKAGE_M,
-    source="PLACEHOLDER from the SPEC prototype's references (rock 0.015 mm, sand 0.05 mm, "
-           "clay 0.25 mm); to be replaced by `tgpso calibrate` measurements",
+    MEASURED_REFERENCE_SINKAGE_M,
+    source="calibrated v1: fixed gait on rock 0.0129 mm, sand 0.0428 mm, clay 0.2233 mm",
 )
-"""Default thresholds (about 0.027 mm and 0.112 mm).  PLACEHOLDER: replace by measurement."""
+"""Default thresholds: 0.0235 mm (rock/sand) and 0.0978 mm (sand/clay)."""
 
 
 def thresholds_to_dict(thresholds: Thresholds,
