@@ -12,7 +12,9 @@ from collections.abc import Sequence
 from tgpso import __version__
 from tgpso.cli.common import UsageError
 
-COMMANDS = ("evaluate", "model", "terrains", "calibrate", "bench", "optimize")
+COMMANDS = (
+    "evaluate", "model", "terrains", "calibrate", "bench", "optimize", "compare", "reproduce",
+)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,202 @@
+"""report.md: our tables beside the paper's, the statistics, the figures and computed findings.
+
+``render_report`` is pure (rows in, Markdown out); the caller's own paragraphs go in through
+``notes`` (the hook for findings the numbers here cannot compute, e.g. SPEC section 8 on the
+Table 1 ground) and appear under their own heading.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tgpso.analysis import findings
+from tgpso.analysis.load import Comparison
+from tgpso.analysis.paper import display_name
+
+__all__ = ["ReportInputs", "markdown_table", "render_report"]
+
+Row = Mapping[str, object]
+
+
+@dataclass(frozen=True)
+class ReportInputs:
+    """Everything the report shows: table rows as written to CSV and figure paths."""
+
+    comparison: Comparison
+    table3: Sequence[Row]
+    table2: Sequence[Row]
+    stats: Sequence[Row]
+    convergence: Sequence[Row]
+    figures: Mapping[str, Path] = field(default_factory=dict)
+    reference: str = "tgpso"
+    alpha: float = 0.05
+    missing_figures: str = ""
+    """Why figures are absent (e.g. matplotlib not installed); empty when they were drawn."""
+
+
+def _num(value: object, digits: int = 3) -> str:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return "" if value is None else str(value)
+    if math.isnan(value):
+        return "n/a"
+    return f"{value:.{digits}g}" if abs(value) >= 100 else f"{value:.{digits}f}"
+
+
+def _float(value: object) -> float:
+    return float(value) if isinstance(value, (int, float)) else math.nan
+
+
+def _pair(row: Row, key: str, digits: int = 3) -> str:
+    paper = row.get(f"paper_{key}")
+    return f"{_num(row.get(key), digits)} / {_num(paper, digits) if paper is not None else '-'}"
+
+
+def markdown_table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A GitHub-flavoured Markdown table ('|' in cells escaped)."""
+    def line(cells: Sequence[str]) -> str:
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+    return "\n".join([line(headers), line(["---"] * len(headers)), *map(line, rows)])
+
+
+def _table3(rows: Sequence[Row]) -> str:
+    headers = ["terrain", "method", "L (m) ours / paper", "H (m) ours / paper",
+               "f (Hz) ours / paper", "reward ours (IQR) / paper", "seeds (median seed)"]
+    body = [[str(r["terrain"]), display_name(str(r["algorithm"])),
+             _pair(r, "step_length_m"), _pair(r, "step_height_m"),
+             _pair(r, "step_frequency_hz", 2),
+             f"{_num(r['reward'])} ({_num(r['reward_iqr'])}) / "
+             + (_num(r["paper_reward"], 2) if r.get("paper_reward") is not None else "-"),
+             f"{r['n_seeds']} ({r['median_seed']})"] for r in rows]
+    return markdown_table(headers, body)
+
+
+def _table2(rows: Sequence[Row]) -> str:
+    headers = ["terrain", "L (m)", "H (m)", "f (Hz)", "v (m/s)", "COM std (mm)", "COT",
+               "reward"]
+    body = []
+    for r in rows:
+        mm = {key: (None if r.get(key) is None else _float(r[key]) * 1e3)
+              for key in ("com_z_std_m", "paper_com_z_std_m")}
+        body.append([f"{r['terrain']} (seed {r['median_seed']})", _pair(r, "step_length_m"),
+                     _pair(r, "step_height_m"), _pair(r, "step_frequency_hz", 2),
+                     _pair(r, "speed_mps"),
+                     _pair({"x": mm["com_z_std_m"], "paper_x": mm["paper_com_z_std_m"]}, "x", 2),
+                     _pair(r, "cot", 2), _pair(r, "reward")])
+    return markdown_table(headers, body)
+
+
+def _stats(rows: Sequence[Row]) -> str:
+    headers = ["terrain", "comparison", "n", "median reward", "median diff", "W", "p",
+               "p (Holm)", "rank-biserial r", "verdict", "note"]
+    body = [[str(r["terrain"]),
+             f"{display_name(str(r['reference']))} vs {display_name(str(r['other']))}",
+             str(r["n"]),
+             f"{_num(r['reference_median_reward'])} vs {_num(r['other_median_reward'])}",
+             f"{_float(r['median_difference']):+.4f}",
+             _num(r["wilcoxon_statistic"], 1), _num(r["p_value"]), _num(r["p_holm"]),
+             f"{_float(r['rank_biserial']):+.2f}",
+             str(r["verdict"]), str(r["note"])] for r in rows]
+    return markdown_table(headers, body)
+
+
+def _convergence(rows: Sequence[Row]) -> str:
+    headers = ["terrain", "method", "evaluations to 1% (IQR)", "iteration", "final fitness",
+               "paper final", "paper stable by iteration"]
+    body = []
+    for r in rows:
+        low, high = r.get("paper_stable_iteration_low"), r.get("paper_stable_iteration_high")
+        stable = "-" if low is None else (f"{low:.0f}" if low == high else f"{low:.0f}-{high:.0f}")
+        body.append([str(r["terrain"]), display_name(str(r["algorithm"])),
+                     f"{_num(r['evals_to_1pct_median'], 0)} ({_num(r['evals_to_1pct_q1'], 0)}"
+                     f"-{_num(r['evals_to_1pct_q3'], 0)})",
+                     _num(r["iterations_to_1pct_median"], 0),
+                     _num(r["final_best_fitness_median"], 4),
+                     _num(r["paper_final_fitness"]) if r.get("paper_final_fitness") else "-",
+                     stable])
+    return markdown_table(headers, body)
+
+
+def _provenance(comparison: Comparison) -> str:
+    meta = comparison.meta
+    parts = [f"{len(comparison.terrains)} terrains ({', '.join(comparison.terrains)})",
+             f"{len(comparison.algorithms)} methods "
+             f"({', '.join(map(display_name, comparison.algorithms))})",
+             f"{len(comparison.seeds)} seeds"]
+    for key in ("budget", "particles", "iterations"):
+        if key in meta:
+            parts.append(f"{key} {meta[key]}")
+    text = "Runs: " + ", ".join(parts) + "."
+    if meta.get("git_revision"):
+        text += f" Git revision `{meta['git_revision']}`."
+    versions = meta.get("versions")
+    if isinstance(versions, Mapping) and versions:
+        text += " Versions: " + ", ".join(f"{k} `{v}`" for k, v in versions.items()) + "."
+    return text
+
+
+def _figures(inputs: ReportInputs, base: Path) -> list[str]:
+    if not inputs.figures:
+        return [f"No figures: {inputs.missing_figures or 'none were drawn'}."]
+    lines = []
+    for name, path in inputs.figures.items():
+        rel = Path(path).resolve().relative_to(base.resolve()).as_posix()
+        lines += [f"![{name}]({rel})", ""]
+    return lines
+
+
+def _bullets(sentences: Sequence[str]) -> list[str]:
+    return [f"- {s}" for s in sentences] or ["- (nothing to compare)"]
+
+
+def _findings(inputs: ReportInputs) -> list[str]:
+    comp, ref = inputs.comparison, inputs.reference
+    sections = [
+        ("Ranking of the final rewards", findings.ranking_findings(inputs.table3, ref)),
+        ("Statistical tests", findings.significance_findings(inputs.stats, inputs.alpha)),
+        ("Terrain-specific optima",
+         findings.gait_findings(comp, inputs.table3, ref, inputs.alpha)),
+        ("Reward and metric levels",
+         findings.level_findings(inputs.table3, inputs.table2, ref)),
+        ("Leading indicators", findings.indicator_findings(comp)),
+        ("Convergence", findings.convergence_findings(inputs.convergence, ref)),
+    ]
+    lines: list[str] = []
+    for title, sentences in sections:
+        lines += [f"### {title}", "", *_bullets(sentences), ""]
+    return lines
+
+
+def render_report(inputs: ReportInputs, base: Path, notes: Sequence[str] = ()) -> str:
+    """The whole report as Markdown; figure links are relative to ``base`` (the report's folder).
+
+    ``notes`` are the caller's paragraphs, printed verbatim under "Notes".
+    """
+    ref = display_name(inputs.reference)
+    lines = ["# Gait optimisation: our comparison beside the paper (Bai et al., Robotics 2025)",
+             "", _provenance(inputs.comparison), "",
+             "Rewards are each run's best (dimensionless, higher is better); a cell shows the "
+             "median over seeds with its inter-quartile range, and the gait of the median run. "
+             "Fitness = exp(-2.5 reward), lower is better.", "",
+             "## Findings (computed from the numbers below)", "", *_findings(inputs),
+             "## Notes", "",
+             "<!-- notes hook: paragraphs passed as write_comparison(notes=...) -->", ""]
+    for note in notes:
+        lines += [note.strip(), ""]
+    if not notes:
+        lines += ["(none)", ""]
+    lines += ["## Table 3: gait and reward per method (ours / paper)", "",
+              _table3(inputs.table3), "",
+              f"## Table 2: {ref}'s optimum per terrain (ours / paper)", "",
+              _table2(inputs.table2) if inputs.table2 else f"No {ref} runs.", "",
+              f"## Statistics: {ref} against each method (paired by seed)", "",
+              "Two-sided Wilcoxon signed-rank test on the per-seed best rewards, Holm-Bonferroni "
+              "adjusted within each terrain; r is the matched-pairs rank-biserial correlation "
+              f"(positive: {ref} higher); differences are {ref} minus the other method.", "",
+              _stats(inputs.stats) if inputs.stats else f"No {ref} runs.", "",
+              "## Convergence (best fitness within 1% of the run's final best)", "",
+              _convergence(inputs.convergence) if inputs.convergence else "No searching runs.",
+              "", "## Figures", "", *_figures(inputs, base)]
+    return "\n".join(lines).rstrip() + "\n"

@@ -1,0 +1,57 @@
+"""`tgpso compare`: the algorithms x terrains x seeds grid, then tables, statistics, figures."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tgpso.analysis import write_comparison
+from tgpso.cli.common import (
+    UsageError,
+    add_executor_options,
+    add_sim_options,
+    check_workers,
+    evaluator_settings,
+    progress_printer,
+    terrain_arg,
+)
+from tgpso.experiments.compare import CompareConfig, parse_list, run_comparison
+from tgpso.experiments.config import algorithm_names
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("compare", help="compare optimizers over terrains and seeds")
+    p.add_argument("--terrains", default="rock,sand,clay", help="comma-separated presets/.toml")
+    p.add_argument("--algorithms", default="fixed,pso,gwo,ngo,tgpso",
+                   help=f"comma-separated, from: {', '.join(algorithm_names())}")
+    p.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 per cell (default 10)")
+    p.add_argument("--particles", type=int, default=20, help="population (default 20)")
+    p.add_argument("--iterations", type=int, default=30,
+                   help="budget = particles x iterations evaluations for every method")
+    p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--no-figures", action="store_true")
+    add_executor_options(p)
+    add_sim_options(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    check_workers(args)
+    if args.seeds < 1 or args.particles < 1 or args.iterations < 1:
+        raise UsageError("--seeds, --particles and --iterations must be >= 1")
+    try:
+        terrains = tuple(terrain_arg(t) for t in parse_list(args.terrains, "terrains"))
+    except argparse.ArgumentTypeError as exc:
+        raise UsageError(f"--terrains: {exc}") from None
+    config = CompareConfig(
+        terrains=terrains,
+        algorithms=parse_list(args.algorithms, "algorithms", algorithm_names()),
+        seeds=tuple(range(args.seeds)), population=args.particles, iterations=args.iterations,
+        evaluator=evaluator_settings(args))
+    run_comparison(config, args.out, executor=args.executor, workers=args.workers,
+                   address=args.address, resume=args.resume,
+                   progress=progress_printer(args.quiet))
+    written = write_comparison(args.out, figures=not args.no_figures)
+    print(f"wrote {written['table3']}, {written['table2']}, {written['stats']}, "
+          f"{written['report']}")
+    return 0

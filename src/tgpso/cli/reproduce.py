@@ -1,0 +1,45 @@
+"""`tgpso reproduce [--quick] --out DIR`: the paper's experiment, with seeds and statistics."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+
+from tgpso.cli.common import (
+    add_executor_options,
+    add_sim_options,
+    check_workers,
+    evaluator_settings,
+    progress_printer,
+)
+from tgpso.experiments.reproduce import reproduce
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("reproduce", help="reproduce the paper's Tables 2-3 and figures")
+    p.add_argument("--quick", action="store_true",
+                   help="8 seeds x 8 particles x 8 iterations (about 5 min on 2 cores) instead "
+                        "of 10 seeds x 20 particles x 30 iterations")
+    p.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")
+    add_executor_options(p)
+    add_sim_options(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    check_workers(args)
+    written = reproduce(args.out, quick=args.quick, settings=evaluator_settings(args),
+                        executor=args.executor, workers=args.workers, address=args.address,
+                        resume=args.resume, progress=progress_printer(args.quiet))
+    with written["table3"].open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    print(f"{'terrain':<7} {'algorithm':<9} {'L m':>6} {'H m':>6} {'f Hz':>5} {'reward':>7} "
+          f"{'IQR':>6} {'paper':>6}")
+    for r in rows:
+        print(f"{r['terrain']:<7} {r['algorithm']:<9} {float(r['step_length_m']):>6.3f} "
+              f"{float(r['step_height_m']):>6.3f} {float(r['step_frequency_hz']):>5.2f} "
+              f"{float(r['reward']):>7.4f} {float(r['reward_iqr']):>6.4f} "
+              f"{r['paper_reward'] or '-':>6}")
+    print(f"report: {written['report']}")
+    return 0

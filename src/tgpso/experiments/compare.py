@@ -1,0 +1,126 @@
+"""A grid of runs (terrains x algorithms x seeds), resumable as a whole, then the analysis.
+
+Layout: COMPARE_DIR/compare.json and COMPARE_DIR/runs/<terrain>/<algorithm>/seed<k>/ (one run
+folder each, see ``runner``).  Re-running with ``resume`` skips finished runs, resumes the
+unfinished one, and starts the rest; a folder holding a different grid is refused.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tgpso.experiments.config import RunConfig, evaluations_per_iteration
+from tgpso.experiments.executors import make_executor
+from tgpso.experiments.records import json_text, read_json, write_json
+from tgpso.experiments.runner import ProgressFn, run_optimization
+from tgpso.model.terrains import TerrainParams
+from tgpso.provenance import git_revision, versions
+from tgpso.sim.evaluate import EvaluatorSettings
+
+
+@dataclass(frozen=True)
+class CompareConfig:
+    """The grid and the settings every run of it shares."""
+
+    terrains: tuple[TerrainParams, ...]
+    algorithms: tuple[str, ...]
+    seeds: tuple[int, ...]
+    population: int = 20
+    iterations: int = 30
+    evaluator: EvaluatorSettings = field(default_factory=EvaluatorSettings)
+
+    def __post_init__(self) -> None:
+        if not self.terrains or not self.algorithms or not self.seeds:
+            raise ValueError("compare: need at least one terrain, algorithm and seed")
+        names = [t.name for t in self.terrains]
+        for what, values in (("terrains", names), ("algorithms", self.algorithms),
+                             ("seeds", self.seeds)):
+            if len(set(values)) != len(values):
+                raise ValueError(f"compare: duplicate {what}")
+        for algorithm in self.algorithms:  # validate every name before any run starts
+            self.run_config(self.terrains[0], algorithm, self.seeds[0])
+
+    @property
+    def budget(self) -> int:
+        return self.population * self.iterations
+
+    def run_config(self, terrain: TerrainParams, algorithm: str, seed: int) -> RunConfig:
+        return RunConfig(terrain=terrain, algorithm=algorithm, seed=seed,
+                         population=self.population, budget=self.budget,
+                         evaluator=self.evaluator)
+
+    def to_dict(self) -> dict[str, Any]:
+        run = self.run_config(self.terrains[0], self.algorithms[0], self.seeds[0]).to_dict()
+        return {
+            "terrains": [t.name for t in self.terrains],
+            "terrain_params": [t.as_dict() for t in self.terrains],
+            "algorithms": list(self.algorithms),
+            "seeds": list(self.seeds),
+            "budget": self.budget,
+            "particles": self.population,
+            "iterations": self.iterations,
+            "iterations_by_algorithm": {
+                a: self.budget // evaluations_per_iteration(a, self.population)
+                for a in self.algorithms if a != "fixed"},
+            "evaluator": run["evaluator"],
+        }
+
+
+def run_dir(root: Path, terrain: str, algorithm: str, seed: int) -> Path:
+    return root / "runs" / terrain / algorithm / f"seed{seed}"
+
+
+def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
+    wanted = json.loads(json_text(config.to_dict()))
+    meta_path = root / "compare.json"
+    if meta_path.exists():
+        stored = {k: v for k, v in read_json(meta_path).items() if k in wanted}
+        if stored != wanted:
+            diff = sorted(k for k in wanted if stored.get(k) != wanted[k])
+            raise ValueError(f"{root} holds a different comparison (differs in: "
+                             f"{', '.join(diff)}); choose another --out")
+        if not resume:
+            raise ValueError(f"{root} already holds this comparison; add --resume to finish "
+                             "or refresh it")
+        return
+    if root.exists() and any(root.iterdir()):
+        raise ValueError(f"{root} exists and is not a tgpso comparison; choose another --out")
+    root.mkdir(parents=True, exist_ok=True)
+    write_json(meta_path, {**wanted, "versions": versions(), "git_revision": git_revision()})
+
+
+def run_comparison(config: CompareConfig, root: Path, *, executor: str = "local",
+                   workers: int = 2, address: str | None = None, resume: bool = False,
+                   progress: ProgressFn | None = None) -> list[dict[str, Any]]:
+    """Run every (terrain, algorithm, seed) and return their results, grid order."""
+    root = Path(root)
+    _prepare(root, config, resume)
+    results = []
+    for terrain in config.terrains:
+        pool = make_executor(executor, terrain, config.evaluator, workers, address)
+        try:
+            for algorithm in config.algorithms:
+                for seed in config.seeds:
+                    results.append(run_optimization(
+                        config.run_config(terrain, algorithm, seed),
+                        run_dir(root, terrain.name, algorithm, seed), pool, resume=True,
+                        progress=progress, label=f"{terrain.name}/{algorithm}/seed{seed}"))
+        finally:
+            pool.close()
+    return results
+
+
+def parse_list(text: str, what: str, allowed: Sequence[str] | None = None) -> tuple[str, ...]:
+    items = tuple(s.strip() for s in text.split(",") if s.strip())
+    if not items:
+        raise ValueError(f"--{what}: give a comma-separated list")
+    if allowed is not None:
+        bad = [i for i in items if i not in allowed]
+        if bad:
+            raise ValueError(f"--{what}: unknown {', '.join(bad)}; choose from "
+                             f"{', '.join(allowed)}")
+    return items

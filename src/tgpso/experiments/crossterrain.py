@@ -1,0 +1,93 @@
+"""Do the terrains differ?  Evaluate each terrain's optimum on every terrain, and the fixed gait
+everywhere, and say in numbers what SPEC section 8 predicts: with Table 1 stiffnesses the
+grounds barely differ at one gait, so any terrain-specific optimum comes from the weights.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tgpso.experiments.records import format_row, header_line, write_atomic
+from tgpso.gait.params import FIXED_GAIT, GaitParams
+from tgpso.model.terrains import TerrainParams
+from tgpso.sim.evaluate import Evaluator, EvaluatorSettings
+
+CROSS_COLUMNS = ("optimum_of", "evaluated_on", "detected_terrain", "step_length_m",
+                 "step_height_m", "step_frequency_hz", "speed_mps", "com_z_std_m", "cot",
+                 "sinkage_m", "reward", "reward_true_weights")
+_COMPARED = ("speed_mps", "com_z_std_m", "cot", "support_margin")
+
+
+def optima_from_table2(path: Path) -> dict[str, GaitParams]:
+    """Each terrain's optimum gait from a table2.csv written by the analysis."""
+    with path.open(newline="") as fh:
+        return {row["terrain"]: GaitParams(float(row["step_length_m"]),
+                                           float(row["step_height_m"]),
+                                           float(row["step_frequency_hz"]))
+                for row in csv.DictReader(fh)}
+
+
+def cross_evaluate(optima: dict[str, GaitParams], terrains: Sequence[TerrainParams],
+                   settings: EvaluatorSettings, nthread: int = 2) -> list[dict[str, Any]]:
+    """Every optimum (and the fixed gait) on every terrain: reward with the detected terrain's
+    weights, and with the evaluated terrain's own weights (to separate ground from weights)."""
+    gaits = {**optima, "fixed": FIXED_GAIT}
+    true_settings = replace(settings, weights_from="true")
+    rows = []
+    for terrain in terrains:
+        with Evaluator(terrain, settings, nthread=nthread) as ev:
+            detected = ev.evaluate(list(gaits.values()))
+        with Evaluator(terrain, true_settings, nthread=nthread) as ev:
+            true = ev.evaluate(list(gaits.values()))
+        for name, a, b in zip(gaits, detected, true, strict=True):
+            rec = a.to_dict()
+            rows.append({"optimum_of": name, "evaluated_on": terrain.name,
+                         **{k: rec[k] for k in CROSS_COLUMNS[2:-1]},
+                         "reward_true_weights": b.reward.reward,
+                         **{k: rec.get(k) for k in _COMPARED}})
+    return rows
+
+
+def write_cross_terrain(path: Path, rows: Sequence[dict[str, Any]]) -> Path:
+    write_atomic(path, header_line(CROSS_COLUMNS) + "".join(
+        format_row(r, CROSS_COLUMNS) for r in rows))
+    return path
+
+
+def findings(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Report paragraphs computed from the cross-evaluation."""
+    by = {(r["optimum_of"], r["evaluated_on"]): r for r in rows}
+    terrains = sorted({r["evaluated_on"] for r in rows})
+    notes = []
+    fixed = [by[("fixed", t)] for t in terrains if ("fixed", t) in by]
+    spreads = []
+    for key in _COMPARED:
+        values = np.array([r[key] for r in fixed], dtype=float)
+        if values.size > 1 and np.all(np.isfinite(values)) and np.mean(np.abs(values)) > 0:
+            spreads.append((key, float(np.ptp(values) / np.mean(np.abs(values)))))
+    if spreads:
+        text = ", ".join(f"{k} {v:.1%}" for k, v in spreads)
+        sink = ", ".join(f"{r['evaluated_on']} {r['sinkage_m'] * 1e3:.3f} mm" for r in fixed)
+        notes.append(
+            "**Same gait, different ground (SPEC section 8).** The fixed gait's metrics differ "
+            f"across {', '.join(terrains)} by (max-min)/mean: {text}; its stance sinkage is "
+            f"{sink}. With the Table 1 contact parameters the grounds are nearly rigid, so the "
+            "terrain enters the reward mainly through its weights.")
+    losses = []
+    for t in terrains:
+        own = by.get((t, t))
+        for s in terrains:
+            other = by.get((s, t))
+            if s != t and own and other and own["reward_true_weights"] > 0:
+                ratio = other["reward_true_weights"] / own["reward_true_weights"]
+                losses.append(f"the {s} optimum scores {ratio:.1%} of the {t} optimum on {t}")
+    if losses:
+        notes.append("**Optima carried across terrains** (reward with the evaluated terrain's "
+                     "own weights): " + "; ".join(losses) + ".")
+    return notes

@@ -1,0 +1,167 @@
+"""Where evaluations run: a local process pool (default) or a Ray cluster (optional extra).
+
+An executor is bound to one terrain and one set of evaluator settings; ``evaluate(gaits)``
+returns one record per gait, in order.  Each worker builds its own ``Evaluator`` once.  The
+simulation is deterministic and every rollout independent, so the records do not depend on how
+the gaits are split over workers: 1 or N workers, local or Ray, give the same bits.  A worker
+that dies (killed, out of memory) is replaced and its share of the batch evaluated again.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Protocol
+
+from tgpso.gait.params import GaitParams
+from tgpso.model.terrains import TerrainParams
+from tgpso.sim.evaluate import Evaluator, EvaluatorSettings
+
+Gait = tuple[float, float, float]
+Record = dict[str, Any]
+MAX_RETRIES = 3
+
+
+class Executor(Protocol):
+    workers: int
+
+    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]: ...
+
+    def close(self) -> None: ...
+
+
+def split(items: Sequence[Gait], parts: int) -> list[list[Gait]]:
+    """Contiguous, nearly equal chunks (no empty ones)."""
+    n = len(items)
+    parts = max(1, min(parts, n))
+    bounds = [round(i * n / parts) for i in range(parts + 1)]
+    return [list(items[bounds[i]:bounds[i + 1]]) for i in range(parts)]
+
+
+# ---- the worker side (module level: it must pickle) -------------------------------------------
+_EVALUATOR: Evaluator | None = None
+
+
+def _init_worker(terrain: TerrainParams, settings: EvaluatorSettings) -> None:
+    global _EVALUATOR
+    _EVALUATOR = Evaluator(terrain, settings, nthread=1)
+
+
+def _evaluate_chunk(gaits: list[Gait]) -> list[Record]:
+    if _EVALUATOR is None:
+        raise RuntimeError("worker not initialised")
+    return [r.to_dict() for r in _EVALUATOR.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+
+
+class LocalExecutor:
+    """A pool of ``workers`` processes (spawned, so no MuJoCo state is forked)."""
+
+    def __init__(self, terrain: TerrainParams, settings: EvaluatorSettings, workers: int = 2):
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self.workers = workers
+        self._args = (terrain, settings)
+        self._pool = self._new_pool()
+        self.restarts = 0
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(
+            max_workers=self.workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_worker,
+            initargs=self._args,
+        )
+
+    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
+        chunks = split(list(gaits), self.workers)
+        results: list[list[Record] | None] = [None] * len(chunks)
+        for _attempt in range(MAX_RETRIES + 1):
+            todo = [i for i, r in enumerate(results) if r is None]
+            if not todo:
+                break
+            futures: dict[int, Future[list[Record]]] = {
+                i: self._pool.submit(_evaluate_chunk, chunks[i]) for i in todo
+            }
+            broken = False
+            for i, fut in futures.items():
+                try:
+                    results[i] = fut.result()
+                except BrokenProcessPool:
+                    broken = True
+            if broken:  # a worker died: replace the pool, retry what is missing
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()
+                self.restarts += 1
+        if any(r is None for r in results):
+            raise RuntimeError(f"workers kept dying: gave up after {MAX_RETRIES} retries")
+        return [rec for chunk in results for rec in chunk or []]
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+class RayExecutor:
+    """Ray actors, one Evaluator each; ``address`` joins an existing cluster ("auto" or
+    "ray://host:port"), None starts a local Ray instance."""
+
+    def __init__(self, terrain: TerrainParams, settings: EvaluatorSettings, workers: int = 2,
+                 address: str | None = None):
+        try:
+            import ray
+        except ImportError:
+            raise ValueError("the ray executor needs Ray: pip install 'tgpso[ray]'") from None
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self._ray = ray
+        if not ray.is_initialized():
+            kwargs: dict[str, Any] = {"address": address} if address else {"num_cpus": workers}
+            ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
+        self.workers = workers
+        self._actor_cls = ray.remote(num_cpus=1, max_restarts=0)(_RayWorker)
+        self._args = (terrain, settings)
+        self._actors = [self._actor_cls.remote(*self._args) for _ in range(workers)]
+        self.restarts = 0
+
+    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
+        ray = self._ray
+        chunks = split(list(gaits), self.workers)
+        results: list[list[Record] | None] = [None] * len(chunks)
+        for _attempt in range(MAX_RETRIES + 1):
+            todo = [i for i, r in enumerate(results) if r is None]
+            if not todo:
+                break
+            refs = {i: self._actors[i].evaluate.remote(chunks[i]) for i in todo}
+            for i, ref in refs.items():
+                try:
+                    results[i] = ray.get(ref)
+                except ray.exceptions.RayActorError:
+                    self._actors[i] = self._actor_cls.remote(*self._args)
+                    self.restarts += 1
+        if any(r is None for r in results):
+            raise RuntimeError(f"Ray actors kept dying: gave up after {MAX_RETRIES} retries")
+        return [rec for chunk in results for rec in chunk or []]
+
+    def close(self) -> None:
+        for actor in self._actors:
+            self._ray.kill(actor)
+
+
+class _RayWorker:
+    def __init__(self, terrain: TerrainParams, settings: EvaluatorSettings) -> None:
+        _init_worker(terrain, settings)
+
+    def evaluate(self, gaits: list[Gait]) -> list[Record]:
+        return _evaluate_chunk(gaits)
+
+
+def make_executor(kind: str, terrain: TerrainParams, settings: EvaluatorSettings,
+                  workers: int, address: str | None = None) -> Executor:
+    if kind == "local":
+        if address:
+            raise ValueError("--address is for the ray executor")
+        return LocalExecutor(terrain, settings, workers)
+    if kind == "ray":
+        return RayExecutor(terrain, settings, workers, address)
+    raise ValueError(f"unknown executor {kind!r}; choose local or ray")

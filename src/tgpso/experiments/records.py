@@ -1,0 +1,163 @@
+"""Results files: the evaluation-row schema, exact float text, atomic JSON, append-only CSV.
+
+Every file a run writes is a deterministic function of its configuration (no timestamps, no
+host names), so an interrupted-and-resumed run and an uninterrupted one produce the same bytes.
+Floats are written with ``repr`` (shortest text that round-trips exactly).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from tgpso.metrics.summary import Metrics
+from tgpso.reward import RewardResult
+
+RUN_COLUMNS = ("eval_index", "iteration", "index")
+_HEADLINE = (
+    "terrain", "detected_terrain", "step_length_m", "step_height_m", "step_frequency_hz",
+    "speed_mps", "com_z_std_m", "cot", "sinkage_m", "speed_score", "stability_score",
+    "efficiency_score", "reward", "fitness", "failed", "reason", "violations",
+    "window_start_s", "window_stop_s",
+)
+_METRICS = tuple(f for f in Metrics.__dataclass_fields__ if f not in _HEADLINE)
+_TERMS = (
+    *(f for f in RewardResult.__dataclass_fields__
+      if f not in _HEADLINE and f not in ("weights", "failure_reason")),
+    "lambda_speed", "lambda_stability", "lambda_efficiency",
+)
+EVALUATION_COLUMNS = _HEADLINE + _METRICS + _TERMS
+"""Columns of one evaluation record (``Evaluation.to_dict()`` keys) in file order."""
+ROW_COLUMNS = RUN_COLUMNS + EVALUATION_COLUMNS
+
+
+def format_value(value: Any) -> str:
+    """Text of one CSV cell: exact floats, true/false, ';'-joined lists, '' for None."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return ";".join(str(v) for v in value)
+    return str(value)
+
+
+def format_row(record: Mapping[str, Any], columns: Sequence[str] = ROW_COLUMNS) -> str:
+    """One CSV line (with newline) of ``record`` in ``columns`` order; missing keys are ''."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(
+        [format_value(record.get(c)) for c in columns]
+    )
+    return buf.getvalue()
+
+
+def header_line(columns: Sequence[str] = ROW_COLUMNS) -> str:
+    return ",".join(columns) + "\n"
+
+
+def parse_value(text: str) -> Any:
+    """Inverse of ``format_value`` for the types a record holds (numbers, bools, text)."""
+    if text == "":
+        return None
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_rows(path: Path) -> list[dict[str, Any]]:
+    """Every row of an evaluations CSV as typed dicts (violations as lists)."""
+    with path.open(newline="") as fh:
+        rows = []
+        for raw in csv.DictReader(fh):
+            row = {k: parse_value(v) for k, v in raw.items()}
+            row["violations"] = [v for v in (raw.get("violations") or "").split(";") if v]
+            rows.append(row)
+    return rows
+
+
+def to_jsonable(value: Any) -> Any:
+    """JSON-safe copy: non-finite floats become None, tuples lists."""
+    if isinstance(value, Mapping):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):  # NumPy scalars
+        return to_jsonable(value.item())
+    return value
+
+
+def json_text(obj: Any) -> str:
+    return json.dumps(to_jsonable(obj), indent=1, sort_keys=True, allow_nan=False) + "\n"
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` via a synced temporary file and a rename (never half a file)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_json(path: Path, obj: Any) -> None:
+    write_atomic(path, json_text(obj))
+
+
+def read_json(path: Path) -> Any:
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+
+
+class AppendLog:
+    """An append-only CSV whose length can be rolled back to a checkpointed byte offset."""
+
+    def __init__(self, path: Path, columns: Sequence[str] = ROW_COLUMNS) -> None:
+        self.path = path
+        self.columns = tuple(columns)
+        if not path.exists():
+            write_atomic(path, header_line(self.columns))
+
+    def size_bytes(self) -> int:
+        return self.path.stat().st_size
+
+    def truncate(self, size_bytes: int) -> None:
+        """Drop everything after ``size_bytes`` (rows written after the last checkpoint)."""
+        with self.path.open("r+b") as fh:
+            fh.truncate(size_bytes)
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    def append(self, records: Sequence[Mapping[str, Any]]) -> None:
+        text = "".join(format_row(r, self.columns) for r in records)
+        with self.path.open("a") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())

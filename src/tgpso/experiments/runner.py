@@ -1,0 +1,206 @@
+"""One optimisation run: ask -> evaluate (executor) -> log rows -> tell -> checkpoint.
+
+Files in the run folder:
+- config.json       the configuration (what a resume must match) and the versions;
+- evaluations.csv   one row per evaluation, appended and fsynced before the checkpoint;
+- checkpoint.json   optimizer state + how many rows/bytes of evaluations.csv it covers,
+                    replaced atomically after every batch;
+- result.json       the best evaluation and the convergence history, written at the end;
+- timing.json       wall-clock figures (the only file that differs between identical runs).
+A run killed at any moment (SIGKILL included) resumes from its last checkpoint: rows written
+after it are cut off and evaluated again, which gives the same bytes because both the
+optimizer (its generator is in the checkpoint) and the simulation are deterministic.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tgpso.experiments.config import FIXED, RunConfig
+from tgpso.experiments.executors import Executor
+from tgpso.experiments.records import (
+    AppendLog,
+    json_text,
+    read_json,
+    read_rows,
+    write_json,
+)
+from tgpso.gait.params import BOUNDS, FIXED_GAIT
+from tgpso.optim import make_optimizer
+from tgpso.provenance import versions
+
+CHECKPOINT_FORMAT = 1
+ProgressFn = Callable[["Progress"], None]
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What a progress display needs after each batch."""
+
+    label: str
+    iteration: int
+    evaluations: int
+    budget: int
+    best_reward: float
+    evals_per_s: float
+    eta_s: float
+
+
+@dataclass(frozen=True)
+class RunPaths:
+    root: Path
+
+    @property
+    def config(self) -> Path:
+        return self.root / "config.json"
+
+    @property
+    def evaluations(self) -> Path:
+        return self.root / "evaluations.csv"
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.root / "checkpoint.json"
+
+    @property
+    def result(self) -> Path:
+        return self.root / "result.json"
+
+    @property
+    def timing(self) -> Path:
+        return self.root / "timing.json"
+
+
+class FixedGait:
+    """The paper's fixed baseline as a one-evaluation 'optimizer' with the ask/tell API."""
+
+    def __init__(self) -> None:
+        self._done = False
+        self.history_iteration: list[float] = []
+        self.history_evaluation: list[float] = []
+        self.iterations = 0
+
+    def stop(self) -> str | None:
+        return "fixed gait evaluated" if self._done else None
+
+    def ask(self) -> np.ndarray:
+        return np.array([FIXED_GAIT.as_tuple()])
+
+    def tell(self, x: np.ndarray, f: np.ndarray) -> None:
+        self._done = True
+        self.history_iteration = [float(f[0])]
+        self.history_evaluation = [float(f[0])]
+        self.iterations = 1
+
+    def state_dict(self) -> dict[str, Any]:
+        return {"done": self._done, "history": self.history_iteration}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self._done = bool(state["done"])
+        self.history_iteration = list(state["history"])
+        self.history_evaluation = list(state["history"])
+        self.iterations = len(self.history_iteration)
+
+
+def make_search(config: RunConfig) -> Any:
+    if config.algorithm == FIXED:
+        return FixedGait()
+    rng = np.random.default_rng(np.random.SeedSequence(config.seed))
+    return make_optimizer(config.algorithm, np.array(BOUNDS), population=config.population,
+                          budget=config.budget, rng=rng)
+
+
+def _normalised(config: RunConfig) -> Any:
+    return json.loads(json_text(config.to_dict()))
+
+
+def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:
+    """Create or check the folder; True if the run there is already finished."""
+    wanted = _normalised(config)
+    if paths.config.exists():
+        stored = read_json(paths.config).get("config")
+        if stored != wanted:
+            diff = sorted(k for k in wanted if stored is None or stored.get(k) != wanted[k])
+            raise ValueError(f"{paths.root} holds a different run configuration (differs in: "
+                             f"{', '.join(diff) or 'format'}); choose another --out")
+        if paths.result.exists():
+            return True
+        if not resume:
+            raise ValueError(f"{paths.root} holds an unfinished run of this configuration; "
+                             "add --resume to finish it")
+        return False
+    if paths.root.exists() and any(paths.root.iterdir()):
+        raise ValueError(f"{paths.root} exists and is not a tgpso run folder; choose another --out")
+    paths.root.mkdir(parents=True, exist_ok=True)
+    summary = {"algorithm": config.algorithm, "terrain": config.terrain.name, "seed": config.seed,
+               "budget": config.effective_budget, "population": config.population}
+    write_json(paths.config, {**summary, "config": wanted, "versions": versions()})
+    return False
+
+
+def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
+                     resume: bool = False, progress: ProgressFn | None = None,
+                     label: str = "") -> dict[str, Any]:
+    """Run (or resume, or just read back) one optimisation; returns result.json's content."""
+    paths = RunPaths(Path(out_dir))
+    if prepare_run_dir(paths, config, resume):
+        return read_json(paths.result)
+    search = make_search(config)
+    log = AppendLog(paths.evaluations)
+    evaluations = 0
+    if paths.checkpoint.exists():
+        ck = read_json(paths.checkpoint)
+        search.load_state_dict(ck["optimizer"])
+        evaluations = int(ck["evaluations"])
+        log.truncate(int(ck["csv_bytes"]))
+    else:
+        log.truncate(len(log.path.read_bytes().split(b"\n", 1)[0]) + 1)
+    best_reward = max((r["reward"] for r in read_rows(paths.evaluations)), default=0.0)
+    start, start_evals = time.perf_counter(), evaluations
+    budget = config.effective_budget
+    while search.stop() is None:
+        x = search.ask()
+        iteration = search.iterations
+        records = executor.evaluate([tuple(map(float, row)) for row in x])
+        rows = [{"eval_index": evaluations + i, "iteration": iteration, "index": i, **rec}
+                for i, rec in enumerate(records)]
+        log.append(rows)
+        search.tell(x, np.array([r["fitness"] for r in records], dtype=float))
+        evaluations += len(rows)
+        write_json(paths.checkpoint, {"format": CHECKPOINT_FORMAT, "evaluations": evaluations,
+                                      "csv_bytes": log.size_bytes(),
+                                      "optimizer": search.state_dict()})
+        best_reward = max([best_reward, *(r["reward"] for r in records)])
+        if progress:
+            elapsed = time.perf_counter() - start
+            rate = (evaluations - start_evals) / max(elapsed, 1e-9)
+            progress(Progress(label, iteration, evaluations, budget, best_reward, rate,
+                              (budget - evaluations) / max(rate, 1e-9)))
+    result = _result(config, paths, search)
+    write_json(paths.result, result)
+    write_json(paths.timing, {"wall_s": time.perf_counter() - start,
+                              "evaluations_this_session": evaluations - start_evals,
+                              "workers": executor.workers})
+    return result
+
+
+def _result(config: RunConfig, paths: RunPaths, search: Any) -> dict[str, Any]:
+    rows = read_rows(paths.evaluations)
+    best = min(rows, key=lambda r: (r["fitness"], r["eval_index"]))
+    return {
+        "algorithm": config.algorithm,
+        "terrain": config.terrain.name,
+        "seed": config.seed,
+        "evaluations": len(rows),
+        "best": best,
+        "history": [float(v) for v in search.history_iteration],
+        "history_evaluations": [float(v) for v in search.history_evaluation],
+        "stop_reason": search.stop(),
+    }
