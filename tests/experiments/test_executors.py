@@ -1,0 +1,61 @@
+"""Executors: order preserved, split-independent, and a dead worker is replaced."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+from tgpso.experiments.executors import LocalExecutor, split
+from tgpso.model.terrains import resolve_terrain
+from tgpso.sim.evaluate import EvaluatorSettings
+
+GAITS = [(0.05 + 0.01 * i, 0.05, 0.8 + 0.05 * i) for i in range(6)]
+
+
+def test_split_is_contiguous_and_covers_everything() -> None:
+    items = list(range(7))
+    for parts in (1, 2, 3, 7, 10):
+        chunks = split(items, parts)
+        assert [x for c in chunks for x in c] == items and all(chunks)
+
+
+def test_a_killed_worker_is_replaced_and_the_batch_completes() -> None:
+    terrain, settings = resolve_terrain("rock"), EvaluatorSettings()
+    ex = LocalExecutor(terrain, settings, workers=2)
+    try:
+        expected = ex.evaluate(GAITS)  # also warms the workers up
+        pids = list(ex._pool._processes)  # noqa: SLF001 - the test needs a worker to kill
+
+        def kill_one() -> None:
+            time.sleep(0.15)
+            os.kill(pids[0], signal.SIGKILL)
+
+        killer = threading.Thread(target=kill_one)
+        killer.start()
+        got = ex.evaluate(GAITS)
+        killer.join()
+        assert ex.restarts >= 1
+        assert got == expected
+    finally:
+        ex.close()
+
+
+def test_ray_executor_gives_the_same_records_as_the_local_pool() -> None:
+    pytest.importorskip("ray")
+    from tgpso.experiments.executors import RayExecutor
+
+    terrain, settings = resolve_terrain("rock"), EvaluatorSettings()
+    local = LocalExecutor(terrain, settings, workers=2)
+    try:
+        expected = local.evaluate(GAITS[:4])
+    finally:
+        local.close()
+    ray_ex = RayExecutor(terrain, settings, workers=2)
+    try:
+        assert ray_ex.evaluate(GAITS[:4]) == expected
+    finally:
+        ray_ex.close()
