@@ -28,7 +28,7 @@ def test_a_killed_worker_is_replaced_and_the_batch_completes() -> None:
     ex = LocalExecutor(terrain, settings, workers=2)
     try:
         expected = ex.evaluate(GAITS)  # also warms the workers up
-        pids = list(ex._pool._processes)  # noqa: SLF001 - the test needs a worker to kill
+        pids = list(ex._pool._processes)  # the test needs a worker to kill
 
         def kill_one() -> None:
             time.sleep(0.15)

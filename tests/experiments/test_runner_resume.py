@@ -62,10 +62,11 @@ def test_one_worker_gives_the_same_bytes_as_two(reference: Path, tmp_path: Path)
 
 def test_resume_after_sigkill_equals_an_uninterrupted_run(reference: Path, tmp_path: Path) -> None:
     out = tmp_path / "run"
+    here = str(Path(__file__).parent)
     script = (
-        "import sys; from pathlib import Path; sys.path.insert(0, %r)\n"
+        f"import sys; from pathlib import Path; sys.path.insert(0, {here!r})\n"
         "from test_runner_resume import run\n"
-        "run(Path(%r), workers=2)\n" % (str(Path(__file__).parent), str(out))
+        f"run(Path({str(out)!r}), workers=2)\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
     try:
