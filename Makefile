@@ -12,7 +12,7 @@ $(BIN)/tgpso: pyproject.toml
 	touch $@
 
 run: $(BIN)/tgpso
-	$(BIN)/tgpso evaluate --terrain rock --gait 0.18,0.07,1.0
+	$(BIN)/tgpso reproduce --quick --out out/reproduce --resume
 
 test: $(BIN)/tgpso
 	$(BIN)/python -m pytest -q

@@ -8,7 +8,6 @@ call it one gait cycle at a time and continue from the returned states.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import mujoco
@@ -109,7 +108,7 @@ class BatchRunner:
             np.broadcast_to(initial_state, (nroll, initial_state.shape[-1]))
         )
         out = self._output(nroll, nstep)
-        chunk = max(1, math.ceil(nroll / (4 * self.nthread)))
+        chunk = 1  # one rollout per task: a whole 6 s walk outweighs the scheduling
         self._pool.rollout(
             self.scene.model,
             self._datas,
