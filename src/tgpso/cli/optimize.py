@@ -1,5 +1,6 @@
-"""`tgpso optimize`: run one optimizer on a test function (gait optimisation arrives with the
-experiments issue, as ``--terrain``).  Thin: parse, build, call ``tgpso.optim``, print."""
+"""`tgpso optimize`: one optimizer on a gait (``--terrain T ... --out DIR``, see
+``optimize_gait``) or on a test function (``--objective F --dim D``).  Thin: parse, build,
+call, print."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from tgpso.cli.common import UsageError, dumps
+from tgpso.cli.common import UsageError, dumps, terrain_arg
+from tgpso.cli.optimize_gait import add_gait_args, run_gait
 from tgpso.optim import (
     FUNCTIONS,
     MissingDependencyError,
@@ -23,10 +25,13 @@ from tgpso.optim import (
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "optimize",
-        help="optimise a test function (gait optimisation: see --terrain, coming)",
-        description="Minimise a benchmark function with one of the optimizers, at an exact "
-        "evaluation budget.",
+        help="optimise a gait on a terrain, or a test function",
+        description="Search the gait box (L, H, f) on a terrain for the best reward "
+        "(--terrain ... --out DIR), or minimise a benchmark function (--objective ... --dim D), "
+        "at an exact evaluation budget.",
     )
+    p.add_argument("--terrain", type=terrain_arg, default=None,
+                   help="preset or .toml file: optimise a gait on it")
     target = p.add_argument_group("test function")
     target.add_argument("--objective", metavar="FUNCTION",
                         help=f"benchmark function: {', '.join(FUNCTIONS)}")
@@ -35,21 +40,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     run = p.add_argument_group("optimizer")
     run.add_argument("--algorithm", metavar="NAME", default="tgpso",
                      help=f"{', '.join(available_optimizers())} (default tgpso)")
-    run.add_argument("--budget", type=int, metavar="N", default=600,
+    run.add_argument("--budget", type=int, metavar="N", default=None,
                      help="objective evaluations, exactly (default 600)")
-    run.add_argument("--population", type=int, metavar="P", default=20,
+    run.add_argument("--population", type=int, metavar="P", default=None,
                      help="candidates per generation (default 20)")
     run.add_argument("--seed", type=int, metavar="S", default=0, help="random seed (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_gait_args(p)
     p.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
+    if args.objective is not None and args.terrain is not None:
+        raise UsageError("give --terrain (a gait) or --objective (a test function), not both")
+    if args.terrain is not None:
+        return run_gait(args)
     if args.objective is None:
-        raise UsageError(
-            "--objective is required (gait optimisation with --terrain arrives with the "
-            "experiments issue)"
-        )
+        raise UsageError("--terrain T (optimise a gait) or --objective FUNCTION is required")
+    args.budget = 600 if args.budget is None else args.budget
+    args.population = 20 if args.population is None else args.population
     return run_test_function(args)
 
 

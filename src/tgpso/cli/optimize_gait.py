@@ -1,0 +1,78 @@
+"""The gait path of `tgpso optimize`: --terrain T --algorithm A ... --out DIR."""
+
+from __future__ import annotations
+
+import argparse
+
+from tgpso.cli.common import (
+    UsageError,
+    add_executor_options,
+    add_sim_options,
+    check_workers,
+    dumps,
+    evaluator_settings,
+    progress_printer,
+)
+from tgpso.experiments.config import RunConfig
+from tgpso.experiments.executors import make_executor
+from tgpso.experiments.runner import run_optimization
+
+GAIT_KEYS = (
+    "terrain", "detected_terrain", "step_length_m", "step_height_m", "step_frequency_hz",
+    "speed_mps", "com_z_std_m", "cot", "sinkage_m", "speed_score", "stability_score",
+    "efficiency_score", "reward", "fitness", "failed", "reason", "violations",
+)
+
+
+def add_gait_args(p: argparse.ArgumentParser) -> None:
+    """Options of the gait path (the test-function path adds its own)."""
+    g = p.add_argument_group("gait optimisation")
+    g.add_argument("--particles", type=int, default=None,
+                   help="population (default 20; --population is the same)")
+    g.add_argument("--iterations", type=int, default=None,
+                   help="budget = particles x iterations (default 30)")
+    g.add_argument("--out", default=None, help="run folder (gait optimisation)")
+    add_executor_options(p)
+    add_sim_options(p)
+
+
+def gait_config(args: argparse.Namespace) -> RunConfig:
+    population = args.particles or args.population or 20
+    if args.budget is not None and args.iterations is not None:
+        raise UsageError("give --budget or --iterations, not both")
+    budget = args.budget if args.budget is not None else population * (args.iterations or 30)
+    return RunConfig(terrain=args.terrain, algorithm=args.algorithm, seed=args.seed,
+                     population=population, budget=budget, evaluator=evaluator_settings(args))
+
+
+def run_gait(args: argparse.Namespace) -> int:
+    if args.out is None:
+        raise UsageError("--out DIR is required to optimise a gait (it holds the run's files)")
+    check_workers(args)
+    config = gait_config(args)
+    executor = make_executor(args.executor, config.terrain, config.evaluator, args.workers,
+                             args.address)
+    try:
+        result = run_optimization(config, args.out, executor, resume=args.resume,
+                                  progress=progress_printer(args.quiet or args.json),
+                                  label=f"{config.terrain.name}/{config.algorithm}")
+    finally:
+        executor.close()
+    best = result["best"]
+    if args.json:
+        print(dumps({
+            "algorithm": result["algorithm"], "terrain": result["terrain"],
+            "seed": result["seed"], "evaluations": result["evaluations"],
+            "history": result["history"], "stop_reason": result["stop_reason"],
+            "best": {k: best.get(k) for k in GAIT_KEYS} | {"eval_index": best["eval_index"]},
+            "out": str(args.out),
+        }))
+        return 0
+    print(f"{result['algorithm']} on {result['terrain']} (seed {result['seed']}): "
+          f"{result['evaluations']} evaluations, {result['stop_reason']}")
+    print(f"best gait L={best['step_length_m']:.4f} m H={best['step_height_m']:.4f} m "
+          f"f={best['step_frequency_hz']:.3f} Hz: reward {best['reward']:.4f} "
+          f"(speed {best['speed_mps']:.3f} m/s, COT {best['cot']:.3f}, "
+          f"sigma_z {best['com_z_std_m'] * 1e3:.2f} mm)")
+    print(f"files in {args.out}")
+    return 0
