@@ -19,7 +19,7 @@ from tgpso.experiments.reproduce import reproduce
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("reproduce", help="reproduce the paper's Tables 2-3 and figures")
     p.add_argument("--quick", action="store_true",
-                   help="8 seeds x 8 particles x 8 iterations (about 5 min on 2 cores) instead "
+                   help="8 seeds x 8 particles x 6 iterations (about 5 min on 2 cores) instead "
                         "of 10 seeds x 20 particles x 30 iterations")
     p.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")
     add_executor_options(p)

@@ -1,7 +1,7 @@
 """The paper's experiment (section 3-4, Tables 2-3, Figs 6-13) with seeds and statistics.
 
 Full: 20 particles x 30 iterations (600 evaluations per run, the paper's setting) for fixed,
-PSO, GWO, NGO and TGPSO on rock, sand and clay, 10 seeds.  Quick: 8 particles x 8 iterations,
+PSO, GWO, NGO and TGPSO on rock, sand and clay, 10 seeds.  Quick: 8 particles x 6 iterations,
 8 seeds (the fewest for which a Wilcoxon test with Holm's correction over four comparisons can
 reach p < 0.05), about five minutes on two cores.  Afterwards each terrain's TGPSO optimum is
 evaluated on every terrain (cross_terrain.csv) and the report gets those findings.
@@ -38,7 +38,7 @@ class ReproduceScale:
 
 
 FULL = ReproduceScale(seeds=10, population=20, iterations=30)
-QUICK = ReproduceScale(seeds=8, population=8, iterations=8)
+QUICK = ReproduceScale(seeds=8, population=8, iterations=6)
 
 
 def protocol_note(scale: ReproduceScale, settings: EvaluatorSettings) -> str:
