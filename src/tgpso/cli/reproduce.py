@@ -21,6 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true",
                    help="8 seeds x 8 particles x 6 iterations (about 5 min on 2 cores) instead "
                         "of 10 seeds x 20 particles x 30 iterations")
+    p.add_argument("--seeds", type=int, default=None,
+                   help="number of seeds (default 10, quick 8; 8 is the fewest that can reach "
+                        "p < 0.05 after Holm's correction)")
     p.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")
     add_executor_options(p)
     add_sim_options(p)
@@ -29,7 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
-    written = reproduce(args.out, quick=args.quick, settings=evaluator_settings(args),
+    written = reproduce(args.out, quick=args.quick, seeds=args.seeds,
+                        settings=evaluator_settings(args),
                         executor=args.executor, workers=args.workers, address=args.address,
                         resume=args.resume, progress=progress_printer(args.quiet))
     with written["table3"].open(newline="") as fh:

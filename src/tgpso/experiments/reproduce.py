@@ -10,7 +10,7 @@ evaluated on every terrain (cross_terrain.csv) and the report gets those finding
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from tgpso.analysis import write_comparison
@@ -52,11 +52,18 @@ def protocol_note(scale: ReproduceScale, settings: EvaluatorSettings) -> str:
             "capped default (kp 3e7 N/m), sand and clay are Table 1 values.")
 
 
-def reproduce(out: Path, *, quick: bool = False, settings: EvaluatorSettings | None = None,
-              executor: str = "local", workers: int = 2, address: str | None = None,
-              resume: bool = False, progress: ProgressFn | None = None) -> dict[str, Path]:
-    """Run the grid, write the analysis, the cross-terrain check and the report."""
+def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
+              settings: EvaluatorSettings | None = None, executor: str = "local",
+              workers: int = 2, address: str | None = None, resume: bool = False,
+              progress: ProgressFn | None = None) -> dict[str, Path]:
+    """Run the grid, write the analysis, the cross-terrain check and the report.
+
+    ``seeds`` overrides the scale's number of seeds (seeds 0..N-1)."""
     scale = QUICK if quick else FULL
+    if seeds is not None:
+        if seeds < 1:
+            raise ValueError(f"seeds must be >= 1, got {seeds}")
+        scale = replace(scale, seeds=seeds)
     settings = settings or EvaluatorSettings()
     terrains = tuple(resolve_terrain(t) for t in PAPER_TERRAINS)
     config = CompareConfig(terrains=terrains, algorithms=PAPER_ALGORITHMS,
