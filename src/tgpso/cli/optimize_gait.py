@@ -17,12 +17,6 @@ from tgpso.experiments.config import RunConfig
 from tgpso.experiments.executors import make_executor
 from tgpso.experiments.runner import run_optimization
 
-GAIT_KEYS = (
-    "terrain", "detected_terrain", "step_length_m", "step_height_m", "step_frequency_hz",
-    "speed_mps", "com_z_std_m", "cot", "sinkage_m", "speed_score", "stability_score",
-    "efficiency_score", "reward", "fitness", "failed", "reason", "violations",
-)
-
 
 def add_gait_args(p: argparse.ArgumentParser) -> None:
     """Options of the gait path (the test-function path adds its own)."""
@@ -64,7 +58,7 @@ def run_gait(args: argparse.Namespace) -> int:
             "algorithm": result["algorithm"], "terrain": result["terrain"],
             "seed": result["seed"], "evaluations": result["evaluations"],
             "history": result["history"], "stop_reason": result["stop_reason"],
-            "best": {k: best.get(k) for k in GAIT_KEYS} | {"eval_index": best["eval_index"]},
+            "best": best,  # every key of `tgpso evaluate --json`'s record, plus its row index
             "out": str(args.out),
         }))
         return 0
