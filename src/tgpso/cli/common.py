@@ -72,6 +72,11 @@ def add_sim_options(p: argparse.ArgumentParser) -> None:
                         "simulated terrain")
     g.add_argument("--swing-profile", choices=("body-cycloid", "ground-cycloid"),
                    default="body-cycloid", help="horizontal swing profile")
+    g.add_argument("--sinkage-reference", choices=("surface", "touchdown", "touchdown_sample"),
+                   default="surface",
+                   help="sinkage measured from the undisturbed surface (default: the exact "
+                        "first-contact height on elastic ground) or from the 1 kHz foot "
+                        "sensor's touch-down samples (see docs/MODEL.md)")
 
 
 def thresholds_from_arg(source: str) -> Any:
@@ -93,12 +98,14 @@ def thresholds_from_arg(source: str) -> Any:
 
 def evaluator_settings(args: argparse.Namespace) -> Any:
     """EvaluatorSettings from the shared simulation options (ValueError -> exit 2)."""
+    from tgpso.metrics.summary import MetricsSettings
     from tgpso.model.scene import PhysicsSettings
     from tgpso.sim.evaluate import EvaluatorSettings
     from tgpso.sim.protocol import Protocol
 
     return EvaluatorSettings(
         protocol=Protocol(walk_s=args.walk_s),
+        metrics=MetricsSettings(sinkage_reference=args.sinkage_reference),
         physics=PhysicsSettings(timestep_s=args.dt),
         thresholds=thresholds_from_arg(args.thresholds),
         weights_from=args.weights_from,

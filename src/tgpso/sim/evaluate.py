@@ -148,8 +148,8 @@ class Evaluator:
         self.dt_s = float(self.scene.model.opt.timestep)
         self.n_steps = self.settings.protocol.n_steps(self.dt_s)
         self.time_s = np.arange(self.n_steps) * self.dt_s
-        # Targets and scores are NumPy work that releases the GIL: spread them over the same
-        # number of threads as the rollouts so they do not serialise the batch.
+        # Targets and scores are NumPy work (its larger operations release the GIL): spread
+        # them over as many threads as the rollouts so they serialise less of the batch.
         self._pool = ThreadPoolExecutor(max_workers=nthread) if nthread > 1 else None
 
     def _map(self, fn: Callable[[int], T], n: int) -> list[T]:
