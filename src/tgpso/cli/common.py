@@ -7,8 +7,6 @@ import json
 import math
 from typing import Any
 
-import numpy as np
-
 
 class UsageError(Exception):
     """Bad command-line input: reported as one line, exit status 2."""
@@ -28,23 +26,11 @@ def parse_floats(text: str, count: int, what: str) -> tuple[float, ...]:
     return values
 
 
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.generic):
-        return _jsonable(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def dumps(obj: Any) -> str:
     """JSON text of ``obj`` with NumPy values converted and non-finite floats as null."""
-    return json.dumps(_jsonable(obj), indent=2, sort_keys=False)
+    from tgpso.experiments.records import to_jsonable
+
+    return json.dumps(to_jsonable(obj), indent=2, sort_keys=False)
 
 
 def terrain_arg(text: str) -> Any:

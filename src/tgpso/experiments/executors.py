@@ -10,8 +10,8 @@ that dies (killed, out of memory) is replaced and its share of the batch evaluat
 from __future__ import annotations
 
 import multiprocessing
-from collections.abc import Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
@@ -38,6 +38,22 @@ def split(items: Sequence[Gait], parts: int) -> list[list[Gait]]:
     parts = max(1, min(parts, n))
     bounds = [round(i * n / parts) for i in range(parts + 1)]
     return [list(items[bounds[i]:bounds[i + 1]]) for i in range(parts)]
+
+
+def evaluate_with_retries(
+    chunks: list[list[Gait]],
+    attempt: Callable[[dict[int, list[Gait]]], dict[int, list[Record] | None]],
+) -> list[Record]:
+    """Run ``attempt`` on the chunks still missing (None: its worker died) until all are in."""
+    results: dict[int, list[Record]] = {}
+    for _ in range(MAX_RETRIES + 1):
+        todo = {i: c for i, c in enumerate(chunks) if i not in results}
+        if not todo:
+            break
+        results.update({i: r for i, r in attempt(todo).items() if r is not None})
+    if len(results) < len(chunks):
+        raise RuntimeError(f"workers kept dying: gave up after {MAX_RETRIES} retries")
+    return [rec for i in range(len(chunks)) for rec in results[i]]
 
 
 # ---- the worker side (module level: it must pickle) -------------------------------------------
@@ -75,28 +91,21 @@ class LocalExecutor:
         )
 
     def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        chunks = split(list(gaits), self.workers)
-        results: list[list[Record] | None] = [None] * len(chunks)
-        for _attempt in range(MAX_RETRIES + 1):
-            todo = [i for i, r in enumerate(results) if r is None]
-            if not todo:
-                break
-            futures: dict[int, Future[list[Record]]] = {
-                i: self._pool.submit(_evaluate_chunk, chunks[i]) for i in todo
-            }
-            broken = False
-            for i, fut in futures.items():
-                try:
-                    results[i] = fut.result()
-                except BrokenProcessPool:
-                    broken = True
-            if broken:  # a worker died: replace the pool, retry what is missing
-                self._pool.shutdown(wait=False, cancel_futures=True)
-                self._pool = self._new_pool()
-                self.restarts += 1
-        if any(r is None for r in results):
-            raise RuntimeError(f"workers kept dying: gave up after {MAX_RETRIES} retries")
-        return [rec for chunk in results for rec in chunk or []]
+        return evaluate_with_retries(split(list(gaits), self.workers), self._attempt)
+
+    def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
+        futures = {i: self._pool.submit(_evaluate_chunk, c) for i, c in chunks.items()}
+        done: dict[int, list[Record] | None] = {}
+        for i, fut in futures.items():
+            try:
+                done[i] = fut.result()
+            except BrokenProcessPool:
+                done[i] = None
+        if any(r is None for r in done.values()):  # a worker died: replace the whole pool
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = self._new_pool()
+            self.restarts += 1
+        return done
 
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)
@@ -125,23 +134,20 @@ class RayExecutor:
         self.restarts = 0
 
     def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
+        return evaluate_with_retries(split(list(gaits), self.workers), self._attempt)
+
+    def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
         ray = self._ray
-        chunks = split(list(gaits), self.workers)
-        results: list[list[Record] | None] = [None] * len(chunks)
-        for _attempt in range(MAX_RETRIES + 1):
-            todo = [i for i, r in enumerate(results) if r is None]
-            if not todo:
-                break
-            refs = {i: self._actors[i].evaluate.remote(chunks[i]) for i in todo}
-            for i, ref in refs.items():
-                try:
-                    results[i] = ray.get(ref)
-                except ray.exceptions.RayActorError:
-                    self._actors[i] = self._actor_cls.remote(*self._args)
-                    self.restarts += 1
-        if any(r is None for r in results):
-            raise RuntimeError(f"Ray actors kept dying: gave up after {MAX_RETRIES} retries")
-        return [rec for chunk in results for rec in chunk or []]
+        refs = {i: self._actors[i].evaluate.remote(c) for i, c in chunks.items()}
+        done: dict[int, list[Record] | None] = {}
+        for i, ref in refs.items():
+            try:
+                done[i] = ray.get(ref)
+            except ray.exceptions.RayActorError:  # the actor died: start a new one
+                done[i] = None
+                self._actors[i] = self._actor_cls.remote(*self._args)
+                self.restarts += 1
+        return done
 
     def close(self) -> None:
         for actor in self._actors:
