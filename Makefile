@@ -25,6 +25,7 @@ bench: $(BIN)/tgpso
 
 lint: $(BIN)/tgpso
 	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/mypy src/tgpso
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info

@@ -150,7 +150,7 @@ class RobotGeometry:
     def tripod_inradius_m(self) -> float:
         """Inradius (m) of the nominal tripod support triangle (SPEC section 5's D scale)."""
         feet = self.nominal_feet_body_m()[list(TRIPOD_GROUPS[0]), :2]
-        a, b, c = (np.linalg.norm(feet[i] - feet[j]) for i, j in ((1, 2), (0, 2), (0, 1)))
+        a, b, c = (float(np.linalg.norm(feet[i] - feet[j])) for i, j in ((1, 2), (0, 2), (0, 1)))
         s = (a + b + c) / 2
         area = math.sqrt(max(s * (s - a) * (s - b) * (s - c), 0.0))
         return float(area / s)

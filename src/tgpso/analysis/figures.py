@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -60,7 +61,9 @@ def _color(algorithm: str, algorithms: Sequence[str]) -> str:
     return _SPARE[spare.index(algorithm) % len(_SPARE)]
 
 
-def _figure(width: float, height: float, layout: str | None = "constrained") -> Figure:
+def _figure(width: float, height: float,
+            layout: Literal["constrained", "compressed", "tight"] | None = "constrained",
+            ) -> Figure:
     fig = Figure(figsize=(width, height), layout=layout)
     FigureCanvasAgg(fig)
     return fig
@@ -216,7 +219,7 @@ def plot_exploration(comparison: Comparison, path: Path, reference: str = "tgpso
     runs = [median_run(comparison.group(t, reference)) for t in terrains]
     rewards = np.concatenate([run.column("reward")[~run.columns["failed"]] for run in runs])
     finite = rewards[np.isfinite(rewards)]
-    norm = Normalize(*(float(v) for v in (finite.min(), finite.max()))) if finite.size else None
+    norm = Normalize(float(finite.min()), float(finite.max())) if finite.size else None
     fig = _figure(4.6 * len(terrains) + 0.8, 4.9, layout=None)
     fig.subplots_adjust(left=0.02, right=0.9, bottom=0.04, top=0.86, wspace=0.08)
     points: PathCollection | None = None
@@ -225,6 +228,8 @@ def plot_exploration(comparison: Comparison, path: Path, reference: str = "tgpso
         gait = None if paper is None else (paper.step_length_m, paper.step_height_m,
                                            paper.step_frequency_hz)
         points = _explore_axes(fig, position, len(runs), run, norm or Normalize(0, 1), gait)
+    if points is None:
+        raise ValueError("exploration figure: no runs to draw")
     fig.colorbar(points, cax=fig.add_axes((0.92, 0.15, 0.012, 0.6)), label="reward")
     fig.suptitle(f"{display_name(reference)} exploration of (L, H, f), median seed per terrain")
     return _save(fig, path)

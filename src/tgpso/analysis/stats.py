@@ -99,7 +99,7 @@ def min_attainable_p(n_nonzero: int) -> float:
     return 1.0 if n_nonzero < 1 else min(1.0, 2.0 / 2.0**n_nonzero)
 
 
-def paired_wilcoxon(reference: Sequence[float], other: Sequence[float],
+def paired_wilcoxon(reference: Sequence[float] | np.ndarray, other: Sequence[float] | np.ndarray,
                     atol: float = ZERO_TOL, alpha: float = 0.05) -> PairedTest:
     """Two-sided Wilcoxon signed-rank test of ``reference - other``, paired element-wise.
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings
 from tgpso.experiments.calibration import (
@@ -39,7 +40,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("calibrate: --survey must be >= 0 and --workers >= 1")
     settings = evaluator_settings(args)
     thresholds, refs = calibrate_thresholds(settings, nthread=args.workers)
-    record = {"thresholds": thresholds_to_dict(thresholds, refs), "versions": versions()}
+    record: dict[str, Any] = {"thresholds": thresholds_to_dict(thresholds, refs),
+                              "versions": versions()}
     if args.survey:
         survey = survey_box(args.survey, args.seed, settings, nthread=args.workers)
         summary = summarise_survey(survey)

@@ -138,7 +138,8 @@ class RayExecutor:
 
     def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
         ray = self._ray
-        refs = {i: self._actors[i].evaluate.remote(c) for i, c in chunks.items()}
+        refs = {i: self._actors[i].evaluate.remote(c)  # type: ignore[attr-defined]
+                for i, c in chunks.items()}
         done: dict[int, list[Record] | None] = {}
         for i, ref in refs.items():
             try:
@@ -151,7 +152,7 @@ class RayExecutor:
 
     def close(self) -> None:
         for actor in self._actors:
-            self._ray.kill(actor)
+            self._ray.kill(actor)  # type: ignore[arg-type]
 
 
 class _RayWorker:

@@ -168,7 +168,7 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
     while search.stop() is None:
         x = search.ask()
         iteration = search.iterations
-        records = executor.evaluate([tuple(map(float, row)) for row in x])
+        records = executor.evaluate([(float(a), float(b), float(c)) for a, b, c in x])
         rows = [{"eval_index": evaluations + i, "iteration": iteration, "index": i, **rec}
                 for i, rec in enumerate(records)]
         log.append(rows)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 STEP_LENGTH_BOUNDS_M = (0.0, 0.3)
@@ -48,7 +49,7 @@ class GaitParams:
         return (self.step_length_m, self.step_height_m, self.step_frequency_hz)
 
     @classmethod
-    def from_tuple(cls, values: tuple[float, float, float] | list[float]) -> GaitParams:
+    def from_tuple(cls, values: Sequence[float]) -> GaitParams:
         if len(values) != 3:
             raise ValueError(f"gait: expected 3 numbers L,H,f, got {len(values)}")
         return cls(float(values[0]), float(values[1]), float(values[2]))

@@ -117,6 +117,7 @@ class SwarmOptimizer(Optimizer):
             self._pbest_x, self._pbest_f = x.copy(), np.full(len(x), np.inf)
         else:
             assert self._x is not None and self._v is not None and self._best_u is not None
+            assert self._pbest_x is not None
             w, c1, c2 = self._coefficients(self.progress(self._generation))
             r1 = self.rng.random(self._x.shape)
             r2 = self.rng.random(self._x.shape)

@@ -210,7 +210,7 @@ class Evaluator:
         """The full recorded signals of one gait (a copy), for inspection and plotting."""
         ctrl, errors = self.controls([gait])
         if errors[0]:
-            raise UnreachableFootError(errors[0])
+            raise ValueError(errors[0])
         out = self.runner.run(self.initial_state, ctrl)
         return signals_from_sensordata(
             out.sensordata[0].copy(), self.dt_s, self.robot.leg.foot_radius_m
