@@ -45,6 +45,15 @@ def check_real(what: str, value: Any, low: float = -math.inf, high: float = math
     return v
 
 
+def frame_origin(who: str, frame: str, box: Box) -> FloatArray:
+    """The coordinate origin, in the unit cube, about which an origin-scaled update (GWO, NGO)
+    works: the problem's own origin (``frame="problem"``, as published) or the cube's corner
+    (``frame="unit"``)."""
+    if frame not in ("problem", "unit"):
+        raise ValueError(f"{who} optimizer: frame must be 'problem' or 'unit', got {frame!r}")
+    return box.origin_in_unit() if frame == "problem" else np.zeros(box.dim)
+
+
 class Optimizer(ABC):
     """Ask/tell minimiser over a box, with an exact evaluation budget.
 

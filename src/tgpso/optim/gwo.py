@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from tgpso.optim import serialize as ser
-from tgpso.optim.base import Optimizer
+from tgpso.optim.base import Optimizer, frame_origin
 from tgpso.optim.space import Box, FloatArray, n_generations, uniform
 
 
@@ -75,10 +75,8 @@ class GWO(Optimizer):
         frame: str = "problem",
     ) -> None:
         super().__init__(bounds, population=population, budget=budget, rng=rng)
-        if frame not in ("problem", "unit"):
-            raise ValueError(f"gwo optimizer: frame must be 'problem' or 'unit', got {frame!r}")
+        self._origin = frame_origin(self.name, frame, self.box)
         self.frame = frame
-        self._origin = self.box.origin_in_unit() if frame == "problem" else np.zeros(self.dim)
         self._generation = 0
         self._x: FloatArray | None = None
         self._leaders = np.zeros((0, self.dim))

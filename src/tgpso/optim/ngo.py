@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tgpso.optim import serialize as ser
-from tgpso.optim.base import Optimizer
+from tgpso.optim.base import Optimizer, frame_origin
 from tgpso.optim.space import Box, FloatArray, uniform
 
 
@@ -86,12 +86,8 @@ class NGO(Optimizer):
         frame: str = "problem",
     ) -> None:
         super().__init__(bounds, population=population, budget=budget, rng=rng)
-        if frame not in ("problem", "unit"):
-            raise ValueError(
-                f"{self.name} optimizer: frame must be 'problem' or 'unit', got {frame!r}"
-            )
+        self._origin = frame_origin(self.name, frame, self.box)
         self.frame = frame
-        self._origin = self.box.origin_in_unit() if frame == "problem" else np.zeros(self.dim)
         after_start = self.budget - self.population
         self.n_iterations = max(1, math.ceil(after_start / (2 * self.population)))
         self._phase = "init"
