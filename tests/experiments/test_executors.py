@@ -9,18 +9,20 @@ import time
 
 import pytest
 
-from tgpso.experiments.executors import LocalExecutor, split
+from tgpso.experiments.executors import LocalExecutor, balanced_split
 from tgpso.ground import resolve_terrain
 from tgpso.tasks import EvaluatorSettings
 
 GAITS = [(0.05 + 0.01 * i, 0.05, 0.8 + 0.05 * i) for i in range(6)]
 
 
-def test_split_is_contiguous_and_covers_everything() -> None:
-    items = list(range(7))
+def test_a_batch_is_dealt_by_walking_time_and_covers_everything() -> None:
+    costs = [6.05, 3.55, 3.55, 3.55, 3.55, 3.9, 4.1]
     for parts in (1, 2, 3, 7, 10):
-        chunks = split(items, parts)
-        assert [x for c in chunks for x in c] == items and all(chunks)
+        chunks = balanced_split(costs, parts)
+        assert sorted(i for c in chunks for i in c) == list(range(7)) and all(chunks)
+    loads = [sum(costs[i] for i in c) for c in balanced_split(costs, 2)]
+    assert max(loads) - min(loads) <= max(costs) and max(loads) < 0.55 * sum(costs)
 
 
 def test_a_killed_worker_is_replaced_and_the_batch_completes() -> None:

@@ -9,6 +9,7 @@ so ``tgpso report`` rewrites them exactly as ``tgpso reproduce`` first wrote the
 from __future__ import annotations
 
 import csv
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,12 @@ def _get(meta: Mapping[str, Any], *keys: str) -> Any:
     return value
 
 
+def _walk_s(protocol: Mapping[str, Any], frequency_hz: float) -> float:
+    cycles = max(protocol["min_window_cycles"],
+                 math.ceil(protocol["min_window_s"] * frequency_hz - 1e-9))
+    return (protocol["ramp_cycles"] + cycles) / frequency_hz + protocol.get("tail_s", 0.0)
+
+
 def protocol_note(meta: Mapping[str, Any]) -> str:
     """The run protocol as recorded in compare.json."""
     seeds, budget = len(meta.get("seeds", [])), meta.get("budget")
@@ -40,7 +47,14 @@ def protocol_note(meta: Mapping[str, Any]) -> str:
                f"{uneven}" if uneven else "") + ").")
     protocol = _get(meta, "evaluator", "protocol") or {}
     timestep = _get(meta, "evaluator", "physics", "timestep_s")
-    if {"walk_s", "settle_s", "ramp_cycles"} <= set(protocol):
+    if protocol.get("version") == 2 and {"min_window_s", "settle_s"} <= set(protocol):
+        text += (f" Evaluation protocol 2: after {protocol['settle_s']:g} s of standing each "
+                 f"gait walks {protocol['ramp_cycles']} ramp-in cycle, then whole measured "
+                 f"cycles lasting at least {protocol['min_window_s']:g} s and "
+                 f"{protocol['min_window_cycles']} cycles and {protocol['tail_s']:g} s more "
+                 "(stance at the window's end is read from what follows; a 2 Hz gait walks "
+                 f"{_walk_s(protocol, 2.0):g} s, a 0.5 Hz gait {_walk_s(protocol, 0.5):g} s).")
+    elif {"walk_s", "settle_s", "ramp_cycles"} <= set(protocol):
         text += (f" Each evaluation walks {protocol['walk_s']:g} s after "
                  f"{protocol['settle_s']:g} s of standing; the first "
                  f"{protocol['ramp_cycles']} cycle ramps in and the metrics use the whole "

@@ -48,8 +48,10 @@ def add_sim_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("simulation")
     g.add_argument("--dt", type=float, default=0.001, metavar="S",
                    help="physics time step in seconds (default 0.001)")
-    g.add_argument("--walk-s", type=float, default=6.0, metavar="S",
-                   help="walking time per rollout in seconds (default 6)")
+    g.add_argument("--walk-s", type=float, default=None, metavar="S",
+                   help="protocol 1: every gait walks S seconds (the protocol of results made "
+                        "before version 2); default: each gait walks its ramp-in cycle plus "
+                        "whole measured cycles lasting at least 3 s (protocol 2)")
     g.add_argument("--thresholds", default="calibrated", metavar="SOURCE",
                    help="sinkage thresholds: calibrated (default; Table 1 grounds), soil "
                         "(rock / dry-sand / wet-loam references), paper, paper-mm, or a JSON "

@@ -1,7 +1,9 @@
 """Where evaluations run: a local process pool (default) or a Ray cluster (optional extra).
 
 An executor is bound to one terrain and one set of evaluator settings; ``evaluate(gaits)``
-returns one record per gait, in order.  Each worker builds its own ``Evaluator`` once.  The
+returns one record per gait, in order.  Gaits walk different lengths (protocol 2), so a batch
+is dealt to the workers by walking time (``balanced_split``), not in contiguous halves.  Each
+worker builds its own ``Evaluator`` once.  The
 simulation is deterministic and every rollout independent, so the records do not depend on how
 the gaits are split over workers: 1 or N workers, local or Ray, give the same bits.  A worker
 that dies (killed, out of memory) is replaced and its share of the batch evaluated again.
@@ -32,12 +34,33 @@ class Executor(Protocol):
     def close(self) -> None: ...
 
 
-def split(items: Sequence[Gait], parts: int) -> list[list[Gait]]:
-    """Contiguous, nearly equal chunks (no empty ones)."""
-    n = len(items)
+def balanced_split(costs: Sequence[float], parts: int) -> list[list[int]]:
+    """Indices of ``costs`` dealt to ``parts`` chunks, longest first to the least loaded
+    (ties to the lower chunk), so that chunks of gaits walking different lengths finish
+    together; no empty chunks.  Deterministic."""
+    n = len(costs)
     parts = max(1, min(parts, n))
-    bounds = [round(i * n / parts) for i in range(parts + 1)]
-    return [list(items[bounds[i]:bounds[i + 1]]) for i in range(parts)]
+    chunks: list[list[int]] = [[] for _ in range(parts)]
+    load = [0.0] * parts
+    for i in sorted(range(n), key=lambda i: (-costs[i], i)):
+        k = min(range(parts), key=lambda k: (load[k], k))
+        chunks[k].append(i)
+        load[k] += costs[i]
+    return chunks
+
+
+def evaluate_balanced(gaits: Sequence[Gait], settings: EvaluatorSettings, parts: int,
+                      attempt: Callable[[dict[int, list[Gait]]], dict[int, list[Record] | None]],
+                      ) -> list[Record]:
+    """Evaluate ``gaits`` in ``parts`` chunks of about equal walking time, records in order."""
+    protocol = settings.protocol
+    costs = [protocol.walk_s_for(GaitParams.from_tuple(g)) for g in gaits]
+    index = balanced_split(costs, parts)
+    records = evaluate_with_retries([[gaits[i] for i in chunk] for chunk in index], attempt)
+    out: list[Record | None] = [None] * len(gaits)
+    for i, rec in zip((i for chunk in index for i in chunk), records, strict=True):
+        out[i] = rec
+    return [r for r in out if r is not None]
 
 
 def evaluate_with_retries(
@@ -107,7 +130,7 @@ class LocalExecutor:
         )
 
     def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return evaluate_with_retries(split(list(gaits), self.workers), self._attempt)
+        return evaluate_balanced(list(gaits), self._args[1], self.workers, self._attempt)
 
     def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
         futures = {i: self._pool.submit(_evaluate_chunk, c) for i, c in chunks.items()}
@@ -150,7 +173,7 @@ class RayExecutor:
         self.restarts = 0
 
     def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return evaluate_with_retries(split(list(gaits), self.workers), self._attempt)
+        return evaluate_balanced(list(gaits), self._args[1], self.workers, self._attempt)
 
     def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
         ray = self._ray

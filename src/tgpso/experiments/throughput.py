@@ -1,7 +1,9 @@
 """Throughput of the simulator, measured in one run (SPEC section 9): `tgpso bench`.
 
-- raw_steps_per_s: MuJoCo's own C rollout loop on the walking model (same controls as the
-  evaluator, one thread, no Python in the loop): the ceiling for one thread.
+- raw_steps_per_s: MuJoCo's own C rollout loop on the walking model (same controls and
+  lengths as the evaluator, one thread, no Python in the loop): the ceiling for one thread.
+- steps_per_rollout: mean physics steps per gait under the protocol (version 2: each gait
+  walks its ramp-in plus whole measured cycles).
 - python_steps_per_s: a plain Python loop of mj_step with the controls set each step.
 - eval_steps_per_s_N: the whole evaluator (joint targets, rollouts in N threads, signals,
   metrics, reward) on a batch of gaits, in physics steps per wall-clock second.
@@ -45,17 +47,19 @@ def run_benchmark(
     gaits = sample_gaits(n_gaits)
     # One evaluator alive at a time: an idle rollout pool must not compete for the cores.
     with Evaluator(terrain, settings, nthread=1) as first:
-        steps = n_gaits * first.n_steps
-        ctrl, _ = first.controls(gaits)
-        raw_s = _best_of(repeats, lambda: first.sim.open_loop(ctrl))
-        py_s = _python_loop_s(first, ctrl[0])
+        lengths = [first.n_steps(g) for g in gaits]
+        steps = sum(lengths)  # each gait walks its protocol length
+        controls = [first.control(g)[0] for g in gaits]
+        raw_s = _best_of(repeats, lambda: [first.sim.open_loop_one(c) for c in controls])
+        py_s = _python_loop_s(first, controls[0])
         out: dict[str, float | int | str] = {
             "terrain": terrain.name,
             "n_gaits": n_gaits,
-            "steps_per_rollout": first.n_steps,
+            "protocol": first.settings.protocol.version,
+            "steps_per_rollout": steps / n_gaits,
             "dt_s": first.dt_s,
             "raw_steps_per_s": steps / raw_s,
-            "python_steps_per_s": first.n_steps / py_s,
+            "python_steps_per_s": len(controls[0]) / py_s,
         }
     wall = {}
     for n in threads:

@@ -2,13 +2,12 @@
 
 The walk is the gait task's own rollout (same settling, ramp-in and scoring as
 ``tgpso evaluate``), recorded step by step: qpos, the measured foot forces, the soil state.
-It lasts at least the protocol's walk (6 s by default), so the caption's scores equal
-``tgpso evaluate``'s for clips up to that long; a longer clip walks and scores longer.
+It lasts at least the protocol's walk of the gait and is scored over the protocol's window,
+so the caption's scores equal ``tgpso evaluate``'s; a longer clip just walks on.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -39,7 +38,7 @@ class Walk:
 
 def record_walk(terrain: GroundModel, gait: GaitParams, seconds: float,
                 settings: EvaluatorSettings | None = None) -> Walk:
-    """Walk ``gait`` on ``terrain`` for max(seconds, the protocol's walk_s) and score it.
+    """Walk ``gait`` on ``terrain`` for max(seconds, its protocol walk) and score it.
 
     ValueError when the robot cannot even stand on the terrain or diverges at once."""
     return record_walks(terrain, [gait], seconds, settings)[0]
@@ -49,16 +48,13 @@ def record_walks(terrain: GroundModel, gaits: Sequence[GaitParams], seconds: flo
                  settings: EvaluatorSettings | None = None) -> list[Walk]:
     """``record_walk`` for several gaits on one terrain (one scene, one batch of rollouts)."""
     settings = settings or EvaluatorSettings()
-    protocol = settings.protocol
-    if seconds > protocol.walk_s:
-        settings = dataclasses.replace(
-            settings, protocol=dataclasses.replace(protocol, walk_s=float(seconds)))
     with Evaluator(terrain, settings, nthread=1,
                    recording=Recording(qpos=True, ground_state=True)) as ev:
         if ev.sim.settle_failure:
             raise ValueError(f"render: the robot cannot stand on {terrain.name}: "
                              f"{ev.sim.settle_failure}")
-        controls, errors = ev.controls(list(gaits))
+        n_steps = max(round(seconds / ev.dt_s), *(ev.n_steps(g) for g in gaits))
+        controls, errors = ev.controls(list(gaits), n_steps)
         out = ev.sim.open_loop(controls)
         traces = [ev.sim.trace(out, b, errors[b]) for b in range(len(gaits))]
         evaluations = [score(g, terrain, t.signals, t.failure, settings, ev.robot)

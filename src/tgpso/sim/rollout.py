@@ -2,13 +2,17 @@
 
 ``BatchRunner`` owns one compiled scene, one MjData per thread and a persistent thread pool.
 It rolls out any number of control sequences from given full-physics states and returns the
-raw state and sensor arrays; it knows nothing of gaits.  Closed-loop walking
+raw state and sensor arrays; it knows nothing of gaits.  ``run_one`` rolls out one sequence of
+any length in the calling thread (MuJoCo releases the GIL while it steps), with that thread's
+own MjData and buffers: callers that walk gaits of different lengths run it from their own
+threads, so no rollout is padded to a batch's longest.  Closed-loop walking
 (``tgpso.sim.closed_loop``) calls it one decision interval at a time and continues from the
 returned states.
 """
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import mujoco
@@ -84,9 +88,16 @@ class BatchRunner:
         self._pool = rollout.Rollout(nthread=nthread if nthread > 1 else 0)
         self._buffers: dict[tuple[int, int], RolloutOutput] = {}
         self._pad: np.ndarray | None = None
+        self._local = threading.local()
+        self._lock = threading.Lock()
+        self._single: list[rollout.Rollout] = []
 
     def close(self) -> None:
         self._pool.close()
+        with self._lock:
+            for pool in self._single:
+                pool.close()
+            self._single.clear()
 
     def __enter__(self) -> BatchRunner:
         return self
@@ -112,20 +123,54 @@ class BatchRunner:
             }
         return self._buffers[key]
 
+    def _controls(self, control: np.ndarray, padded: np.ndarray | None) -> np.ndarray:
+        """``control`` (B, T, nu_robot or nu) as the model's (B, T, nu), state actuators 0."""
+        control = np.ascontiguousarray(control, dtype=np.float64)
+        nroll, nstep, nu = control.shape
+        extra = self.scene.soil_state_width  # the soil's state actuators take zero control
+        if nu + extra == self.scene.model.nu and extra:
+            if padded is None or padded.shape != (nroll, nstep, nu + extra):
+                padded = np.zeros((nroll, nstep, nu + extra))
+            padded[:, :, :nu] = control
+            control, nu = padded, nu + extra
+        if nu != self.scene.model.nu:
+            raise ValueError(f"runner: control has {nu} channels, the model {self.scene.model.nu}")
+        return control
+
+    def run_one(self, initial_state: np.ndarray, control: np.ndarray) -> RolloutOutput:
+        """Roll out one (T, nu) control sequence from ``initial_state`` (nstate,) in the
+        calling thread; returns (1, T, ...) arrays that this thread's next call reuses."""
+        local = self._local
+        model = self.scene.model
+        if not hasattr(local, "data"):
+            local.data = new_data(self.scene)
+            local.pool = rollout.Rollout(nthread=0)
+            local.rows = 0
+            with self._lock:
+                self._single.append(local.pool)
+        nstep = control.shape[0]
+        if local.rows < nstep:  # grow, never shrink: leading views serve shorter walks
+            local.rows = nstep
+            local.state = np.empty((1, nstep, mujoco.mj_stateSize(model, STATE_SPEC)))
+            local.sensordata = np.empty((1, nstep, model.nsensordata))
+            local.pad = np.zeros((1, nstep, model.nu))  # state-actuator columns stay 0
+        pad = local.pad[:, :nstep] if self.scene.soil_state_width else None
+        full = self._controls(control[None], pad)
+        state, sensordata = local.state[:, :nstep], local.sensordata[:, :nstep]
+        local.pool.rollout(model, [local.data], np.ascontiguousarray(initial_state[None]),
+                           full, nstep=nstep, state=state, sensordata=sensordata)
+        return RolloutOutput(state, sensordata)
+
     def run(self, initial_state: np.ndarray, control: np.ndarray) -> RolloutOutput:
         """Roll out ``control`` (B, nstep, nu) from ``initial_state`` (B, nstate) or (nstate,).
 
         The returned arrays are reused by the next call of the same shape: copy what you keep.
         """
-        control = np.ascontiguousarray(control, dtype=np.float64)
-        nroll, nstep, nu = control.shape
-        extra = self.scene.soil_state_width  # the soil's state actuators take zero control
-        if nu + extra == self.scene.model.nu and extra:
-            padded = self._padded(nroll, nstep, nu + extra)
-            padded[:, :, :nu] = control
-            control, nu = padded, nu + extra
-        if nu != self.scene.model.nu:
-            raise ValueError(f"runner: control has {nu} channels, the model {self.scene.model.nu}")
+        nroll, nstep, nu = np.shape(control)
+        extra = self.scene.soil_state_width
+        full = extra and nu + extra == self.scene.model.nu
+        pad = self._padded(nroll, nstep, nu + extra) if full else None
+        control = self._controls(control, pad)
         init = np.ascontiguousarray(
             np.broadcast_to(initial_state, (nroll, initial_state.shape[-1]))
         )

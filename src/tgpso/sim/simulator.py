@@ -2,7 +2,8 @@
 
 Two control sources:
 - ``open_loop(controls)``: precomputed (B, T, 18) joint targets, B rollouts in parallel
-  threads through MuJoCo's C ``rollout`` (the fast path the evaluator uses);
+  threads through MuJoCo's C ``rollout``; ``open_loop_one(control)``: one rollout of any
+  length in the calling thread (the evaluator runs one per gait from its own threads);
 - ``closed_loop(controller)``: a controller called at each decision interval (e.g. every gait
   cycle) with the signals so far returns the next targets; each interval is rolled out from
   the state the previous one ended in (``tgpso.sim.closed_loop``).
@@ -65,6 +66,13 @@ class Simulator:
         ``trace`` to read one out, and copy what you keep)."""
         start = self.initial_state if initial_state is None else initial_state
         return self.runner.run(start, controls)
+
+    def open_loop_one(self, control: np.ndarray,
+                      initial_state: np.ndarray | None = None) -> RolloutOutput:
+        """One rollout of (T, 18) targets in the calling thread (thread-safe: each thread has
+        its own MjData and buffers, reused by its next call), as a batch of one."""
+        start = self.initial_state if initial_state is None else initial_state
+        return self.runner.run_one(start, control)
 
     def trace(self, out: RolloutOutput, b: int, failure: str | None = None,
               start_step: int = 0) -> Trace:

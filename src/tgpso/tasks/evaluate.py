@@ -1,12 +1,19 @@
-"""Evaluate gaits on one terrain: gait -> open-loop joint targets -> batched rollouts ->
-signals -> the gait task's score.  A failed simulation is a failed ``Evaluation`` with a
-reason, never an exception that kills the batch."""
+"""Evaluate gaits on one terrain: gait -> open-loop joint targets -> rollout -> signals -> the
+gait task's score.  A failed simulation is a failed ``Evaluation`` with a reason, never an
+exception that kills the batch.
+
+Each gait walks as long as the protocol gives it (``Protocol.n_steps``: version 2 walks ramp-in
+plus whole measured cycles, so a fast gait walks less than a slow one).  Each gait is one task
+-- targets, its own rollout of exactly its length, scoring -- and ``nthread`` threads take the
+tasks longest first: MuJoCo steps without the GIL, so one thread's NumPy work (targets, IK,
+metrics) overlaps the other's rollout instead of serialising the batch, and nothing is padded.
+Every rollout is independent and deterministic: the results do not depend on ``nthread``.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import TypeVar
 
 import numpy as np
 
@@ -20,8 +27,6 @@ from tgpso.sim.simulator import Simulator
 from tgpso.tasks.gait_task import Evaluation, EvaluatorSettings, score
 
 __all__ = ["Evaluator"]
-
-T = TypeVar("T")
 
 
 class Evaluator:
@@ -41,19 +46,11 @@ class Evaluator:
         self.settings = settings or EvaluatorSettings()
         self.robot = robot
         self.terrain = terrain
+        self.nthread = nthread
         s = self.settings
         self.sim = Simulator(terrain, robot, s.physics, s.protocol.settle_s, nthread, recording)
         self.dt_s = self.sim.dt_s
-        self.n_steps = s.protocol.n_steps(self.dt_s)
-        self.time_s = np.arange(self.n_steps) * self.dt_s
-        # Targets and scores are NumPy work (its larger operations release the GIL): spread
-        # them over as many threads as the rollouts so they serialise less of the batch.
         self._pool = ThreadPoolExecutor(max_workers=nthread) if nthread > 1 else None
-
-    def _map(self, fn: Callable[[int], T], n: int) -> list[T]:
-        if self._pool is None or n < 2:
-            return [fn(i) for i in range(n)]
-        return list(self._pool.map(fn, range(n)))
 
     def close(self) -> None:
         self.sim.close()
@@ -66,43 +63,58 @@ class Evaluator:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def controls(self, gaits: Sequence[GaitParams]) -> tuple[np.ndarray, list[str | None]]:
-        """(B, nstep, 18) joint targets and, per gait, why its targets could not be made."""
+    def n_steps(self, gait: GaitParams) -> int:
+        """Physics steps ``gait`` walks under the protocol."""
+        return self.settings.protocol.n_steps(gait, self.dt_s)
+
+    def control(self, gait: GaitParams,
+                n_steps: int | None = None) -> tuple[np.ndarray, str | None]:
+        """(n_steps, 18) joint targets of ``gait`` (default: its protocol walk) and why they
+        could not be made (the robot then holds its nominal pose), or None."""
         s = self.settings
-        ramp = float(s.protocol.ramp_cycles)
-        ctrl = np.empty((len(gaits), self.n_steps, 18))
+        n = self.n_steps(gait) if n_steps is None else n_steps
+        time_s = np.arange(n) * self.dt_s
+        try:
+            return (joint_targets_rad(gait, time_s, self.robot, float(s.protocol.ramp_cycles),
+                                      swing_profile=s.swing_profile), None)
+        except UnreachableFootError as exc:
+            return np.broadcast_to(nominal_joint_angles_rad(self.robot), (n, 18)).copy(), (
+                f"unreachable: {exc}")
 
-        def one(b: int) -> str | None:
-            try:
-                ctrl[b] = joint_targets_rad(gaits[b], self.time_s, self.robot, ramp,
-                                            swing_profile=s.swing_profile)
-            except UnreachableFootError as exc:
-                ctrl[b] = nominal_joint_angles_rad(self.robot)
-                return f"unreachable: {exc}"
-            return None
-
-        return ctrl, self._map(one, len(gaits))
+    def controls(self, gaits: Sequence[GaitParams],
+                 n_steps: int | None = None) -> tuple[np.ndarray, list[str | None]]:
+        """(B, T, 18) joint targets of one common length T (default: the longest protocol
+        walk of ``gaits``) and, per gait, why its targets could not be made."""
+        n = max(self.n_steps(g) for g in gaits) if n_steps is None else n_steps
+        made = [self.control(g, n) for g in gaits]
+        return np.stack([c for c, _ in made]), [e for _, e in made]
 
     def evaluate(self, gaits: Sequence[GaitParams]) -> list[Evaluation]:
-        """Evaluate every gait (one rollout each, run in parallel threads)."""
+        """Evaluate every gait, each walking its own protocol length, in order."""
         if not gaits:
             return []
         s = self.settings
         if self.sim.settle_failure:
             return [score(g, self.terrain, None, self.sim.settle_failure, s, self.robot)
                     for g in gaits]
-        ctrl, errors = self.controls(gaits)
-        out = self.sim.open_loop(ctrl)
 
         def one(b: int) -> Evaluation:
-            trace = self.sim.trace(out, b, errors[b])
-            result = score(gaits[b], self.terrain, trace.signals, trace.failure, s, self.robot)
+            gait = gaits[b]
+            ctrl, error = self.control(gait)
+            trace = self.sim.trace(self.sim.open_loop_one(ctrl), 0, error)
+            result = score(gait, self.terrain, trace.signals, trace.failure, s, self.robot)
             if trace.qpos is None:
                 return result
             return Evaluation(result.gait, result.terrain, result.detected_terrain,
                               result.metrics, result.reward, result.window_s, trace.qpos)
 
-        return self._map(one, len(gaits))
+        # Longest first (stable on ties) so that the threads finish together.
+        order = sorted(range(len(gaits)), key=lambda b: -self.n_steps(gaits[b]))
+        if self._pool is None or len(gaits) < 2:
+            done = {b: one(b) for b in order}
+        else:
+            done = dict(zip(order, self._pool.map(one, order), strict=True))
+        return [done[b] for b in range(len(gaits))]
 
     def evaluate_one(self, gait: GaitParams) -> Evaluation:
         return self.evaluate([gait])[0]
