@@ -104,3 +104,11 @@ def test_only_render_touches_gl() -> None:
 def test_the_package_face_imports_nothing_heavy() -> None:
     assert {n.split(".")[0] for n in _imports(SRC / "__init__.py")} <= {"__future__",
                                                                          "importlib", "typing"}
+
+
+def test_only_cli_draws_progress() -> None:
+    """The experiments report progress as plain data (``experiments/progress.py``); only the
+    command line imports a display library to draw it."""
+    for path in MODULES:
+        if _unit(path) != "cli":
+            assert "tqdm" not in {n.split(".")[0] for n in _imports(path)}, path.name

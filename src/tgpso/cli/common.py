@@ -110,29 +110,9 @@ def add_executor_options(p: argparse.ArgumentParser) -> None:
                    help="Ray cluster to join (e.g. auto or ray://host:10001); default: local Ray")
     g.add_argument("--resume", action="store_true",
                    help="finish an interrupted run in --out (identical results)")
-    g.add_argument("--quiet", action="store_true", help="no progress display")
-
-
-def progress_printer(quiet: bool) -> Any:
-    """A progress callback writing one status line to stderr (redrawn in place on a TTY)."""
-    import sys
-
-    if quiet:
-        return None
-    tty = sys.stderr.isatty()
-
-    def show(p: Any) -> None:
-        line = (f"{p.label + ' ' if p.label else ''}iter {p.iteration + 1} | "
-                f"{p.evaluations}/{p.budget} evals | best reward {p.best_reward:.4f} | "
-                f"{p.evals_per_s:.1f} eval/s | {p.eta_s:.0f} s left")
-        if tty:
-            end = "\n" if p.evaluations >= p.budget else ""
-            sys.stderr.write("\r\x1b[2K" + line + end)
-        elif p.evaluations >= p.budget:
-            sys.stderr.write(line + "\n")
-        sys.stderr.flush()
-
-    return show
+    g.add_argument("--quiet", action="store_true",
+                   help="no progress display (by default a bar on a terminal, a line at "
+                        "each quarter of the work otherwise; always on stderr)")
 
 
 def check_workers(args: argparse.Namespace) -> None:

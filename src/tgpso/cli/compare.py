@@ -12,9 +12,9 @@ from tgpso.cli.common import (
     add_sim_options,
     check_workers,
     evaluator_settings,
-    progress_printer,
     terrain_arg,
 )
+from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import CompareConfig, parse_list, run_comparison
 from tgpso.experiments.config import algorithm_names
 
@@ -48,9 +48,9 @@ def run(args: argparse.Namespace) -> int:
         algorithms=parse_list(args.algorithms, "algorithms", algorithm_names()),
         seeds=tuple(range(args.seeds)), population=args.particles, iterations=args.iterations,
         evaluator=evaluator_settings(args))
-    run_comparison(config, args.out, executor=args.executor, workers=args.workers,
-                   address=args.address, resume=args.resume,
-                   progress=progress_printer(args.quiet))
+    with overall_bar(config.total_evaluations, "compare", args.quiet) as bar:
+        run_comparison(config, args.out, executor=args.executor, workers=args.workers,
+                       address=args.address, resume=args.resume, progress=bar.report)
     written = write_comparison(args.out, figures=not args.no_figures)
     print(f"wrote {written['table3']}, {written['table2']}, {written['stats']}, "
           f"{written['report']}")

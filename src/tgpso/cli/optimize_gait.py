@@ -11,8 +11,8 @@ from tgpso.cli.common import (
     check_workers,
     dumps,
     evaluator_settings,
-    progress_printer,
 )
+from tgpso.cli.progress import overall_bar
 from tgpso.experiments.config import RunConfig
 from tgpso.experiments.executors import make_executor
 from tgpso.experiments.runner import run_optimization
@@ -46,10 +46,11 @@ def run_gait(args: argparse.Namespace) -> int:
     config = gait_config(args)
     executor = make_executor(args.executor, config.terrain, config.evaluator, args.workers,
                              args.address)
-    try:
-        result = run_optimization(config, args.out, executor, resume=args.resume,
-                                  progress=progress_printer(args.quiet or args.json),
-                                  label=f"{config.terrain.name}/{config.algorithm}")
+    try:  # --json: machine output, so no display either (as with --quiet)
+        with overall_bar(config.effective_budget, "optimize", args.quiet or args.json) as bar:
+            result = run_optimization(config, args.out, executor, resume=args.resume,
+                                      progress=bar.report,
+                                      label=f"{config.terrain.name}/{config.algorithm}")
     finally:
         executor.close()
     best = result["best"]

@@ -11,8 +11,8 @@ from tgpso.cli.common import (
     add_sim_options,
     check_workers,
     evaluator_settings,
-    progress_printer,
 )
+from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import parse_list
 from tgpso.experiments.config import algorithm_names
 from tgpso.experiments.reproduce import PAPER_TERRAINS, STUDY_ALGORITHMS, reproduce
@@ -43,11 +43,12 @@ def run(args: argparse.Namespace) -> int:
     terrains = parse_list(args.terrains, "terrains")
     algorithms = (parse_list(args.algorithms, "algorithms", algorithm_names())
                   if args.algorithms else None)
-    written = reproduce(args.out, quick=args.quick, seeds=args.seeds, terrains=terrains,
-                        algorithms=algorithms,
-                        settings=evaluator_settings(args),
-                        executor=args.executor, workers=args.workers, address=args.address,
-                        resume=args.resume, progress=progress_printer(args.quiet))
+    settings = evaluator_settings(args)
+    with overall_bar(None, "reproduce", args.quiet) as bar:  # the total comes with the grid
+        written = reproduce(args.out, quick=args.quick, seeds=args.seeds, terrains=terrains,
+                            algorithms=algorithms, settings=settings,
+                            executor=args.executor, workers=args.workers,
+                            address=args.address, resume=args.resume, progress=bar.report)
     with written["table3"].open(newline="") as fh:
         rows = list(csv.DictReader(fh))
     print(f"{'terrain':<7} {'algorithm':<9} {'L m':>6} {'H m':>6} {'f Hz':>5} {'reward':>7} "

@@ -8,15 +8,16 @@ unfinished one, and starts the rest; a folder holding a different grid is refuse
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tgpso.experiments.config import RunConfig, evaluations_per_iteration
 from tgpso.experiments.executors import make_executor
+from tgpso.experiments.progress import GridTally, ProgressFn
 from tgpso.experiments.records import json_text, read_json, write_json
-from tgpso.experiments.runner import ProgressFn, run_optimization
+from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
 from tgpso.tasks import EvaluatorSettings
@@ -53,6 +54,18 @@ class CompareConfig:
                          population=self.population, budget=self.budget,
                          evaluator=self.evaluator)
 
+    def cells(self) -> Iterator[RunConfig]:
+        """Every run of the grid, in the order they run (terrain, algorithm, seed)."""
+        for terrain in self.terrains:
+            for algorithm in self.algorithms:
+                for seed in self.seeds:
+                    yield self.run_config(terrain, algorithm, seed)
+
+    @property
+    def total_evaluations(self) -> int:
+        """Evaluations of the whole grid: each run's budget (the fixed gait's is 1)."""
+        return sum(c.effective_budget for c in self.cells())
+
     def to_dict(self) -> dict[str, Any]:
         run = self.run_config(self.terrains[0], self.algorithms[0], self.seeds[0]).to_dict()
         return {
@@ -72,6 +85,15 @@ class CompareConfig:
 
 def run_dir(root: Path, terrain: str, algorithm: str, seed: int) -> Path:
     return root / "runs" / terrain / algorithm / f"seed{seed}"
+
+
+def run_label(run: RunConfig) -> str:
+    """A run's name in progress displays: terrain/algorithm/seed<k>."""
+    return f"{run.terrain.name}/{run.algorithm}/seed{run.seed}"
+
+
+def _run_dir(root: Path, run: RunConfig) -> Path:
+    return run_dir(root, run.terrain.name, run.algorithm, run.seed)
 
 
 def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
@@ -96,19 +118,30 @@ def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
 def run_comparison(config: CompareConfig, root: Path, *, executor: str = "local",
                    workers: int = 2, address: str | None = None, resume: bool = False,
                    progress: ProgressFn | None = None) -> list[dict[str, Any]]:
-    """Run every (terrain, algorithm, seed) and return their results, grid order."""
+    """Run every (terrain, algorithm, seed) and return their results, grid order.
+
+    ``progress`` (if given) follows the whole grid: ``Progress.done`` of
+    ``config.total_evaluations``, reported once before the first run (on a resume: the
+    finished runs in full and the checkpointed evaluations of a partial one), after every
+    batch and after every run, with the run's label and its best reward so far."""
     root = Path(root)
     _prepare(root, config, resume)
+    tally = GridTally(progress or (lambda p: None),
+                      {run_label(c): evaluations_done(_run_dir(root, c), c)
+                       for c in config.cells()}, config.total_evaluations)
+    tally.start()
     results = []
     for terrain in config.terrains:
         pool = make_executor(executor, terrain, config.evaluator, workers, address)
         try:
             for algorithm in config.algorithms:
                 for seed in config.seeds:
-                    results.append(run_optimization(
-                        config.run_config(terrain, algorithm, seed),
-                        run_dir(root, terrain.name, algorithm, seed), pool, resume=True,
-                        progress=progress, label=f"{terrain.name}/{algorithm}/seed{seed}"))
+                    run = config.run_config(terrain, algorithm, seed)
+                    label = run_label(run)
+                    result = run_optimization(run, _run_dir(root, run), pool, resume=True,
+                                              progress=tally.run_hook(label), label=label)
+                    tally.set(label, run.effective_budget, float(result["best"]["reward"]))
+                    results.append(result)
         finally:
             pool.close()
     return results

@@ -6,7 +6,7 @@ grounds barely differ at one gait, so any terrain-specific optimum comes from th
 from __future__ import annotations
 
 import csv
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -31,18 +31,33 @@ def optima_from_table2(path: Path) -> dict[str, GaitParams]:
                 for row in csv.DictReader(fh)}
 
 
+def cross_evaluations(n_optima: int, n_terrains: int) -> int:
+    """Evaluations ``cross_evaluate`` makes: the optima and the fixed gait on every terrain,
+    once with each of the two weightings."""
+    return 2 * (n_optima + 1) * n_terrains
+
+
 def cross_evaluate(optima: dict[str, GaitParams], terrains: Sequence[GroundModel],
-                   settings: EvaluatorSettings, nthread: int = 2) -> list[dict[str, Any]]:
+                   settings: EvaluatorSettings, nthread: int = 2,
+                   progress: Callable[[int, int], None] | None = None) -> list[dict[str, Any]]:
     """Every optimum (and the fixed gait) on every terrain: reward with the detected terrain's
-    weights, and with the evaluated terrain's own weights (to separate ground from weights)."""
+    weights, and with the evaluated terrain's own weights (to separate ground from weights).
+
+    ``progress(done, total)`` (if given) is called with the evaluations made so far, at the
+    start and after each batch."""
     gaits = {**optima, "fixed": FIXED_GAIT}
     true_settings = replace(settings, weights_from="true")
+    total, done = cross_evaluations(len(optima), len(terrains)), 0
+    report = progress or (lambda done, total: None)
+    report(done, total)
     rows = []
     for terrain in terrains:
         with Evaluator(terrain, settings, nthread=nthread) as ev:
             detected = ev.evaluate(list(gaits.values()))
+        report(done := done + len(gaits), total)
         with Evaluator(terrain, true_settings, nthread=nthread) as ev:
             true = ev.evaluate(list(gaits.values()))
+        report(done := done + len(gaits), total)
         for name, a, b in zip(gaits, detected, true, strict=True):
             rec = a.to_dict()
             rows.append({"optimum_of": name, "evaluated_on": terrain.name,

@@ -26,11 +26,12 @@ from tgpso.analysis.tables import TABLE2_COLUMNS, write_csv
 from tgpso.experiments.compare import CompareConfig, run_comparison
 from tgpso.experiments.crossterrain import (
     cross_evaluate,
+    cross_evaluations,
     optima_from_table2,
     write_cross_terrain,
 )
+from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.experiments.records import write_json
-from tgpso.experiments.runner import ProgressFn
 from tgpso.ground import resolve_terrain
 from tgpso.tasks import EvaluatorSettings
 from tgpso.terrain.classify import TERRAIN_CLASSES
@@ -64,7 +65,8 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
 
     ``seeds`` overrides the scale's number of seeds (seeds 0..N-1); ``terrains`` (presets or
     .toml files, e.g. rock, dry-sand, wet-loam for the soil study) and ``algorithms`` override
-    the paper's grounds and the study's methods."""
+    the paper's grounds and the study's methods.  ``progress`` follows the whole command
+    (see ``run_comparison``): the grid's evaluations, then the cross-terrain ones."""
     scale = QUICK if quick else FULL
     if seeds is not None:
         if seeds < 1:
@@ -77,13 +79,21 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
     config = CompareConfig(terrains=grounds, algorithms=scale.algorithms,
                            seeds=tuple(range(scale.seeds)), population=scale.population,
                            iterations=scale.iterations, evaluator=settings)
+    show = progress or (lambda p: None)
+    grid = config.total_evaluations
+    # one count for the whole command: the grid, then the cross-terrain check (an optimum per
+    # terrain when table 2's reference method ran; always redone, so never counted as done)
+    cross_total = cross_evaluations(len(grounds) if "tgpso" in scale.algorithms else 0,
+                                    len(grounds))
     t0 = time.perf_counter()
     run_comparison(config, out, executor=executor, workers=workers, address=address,
-                   resume=resume, progress=progress)
+                   resume=resume, progress=lambda p: show(replace(p, total=p.total + cross_total)))
     t_runs = time.perf_counter() - t0
     export_dataset(out)  # data/: what the report is computed from
     table2 = write_csv(out / "table2.csv", TABLE2_COLUMNS, table2_rows(load_dataset(out)))
-    rows = cross_evaluate(optima_from_table2(table2), grounds, settings, workers)
+    rows = cross_evaluate(optima_from_table2(table2), grounds, settings, workers,
+                          progress=lambda done, total: show(
+                              Progress(grid + done, grid + total, "cross-terrain")))
     cross = write_cross_terrain(out / "cross_terrain.csv", rows)
     written = write_report(out)
     write_json(out / "timing.json", {"runs_wall_s": t_runs,

@@ -15,8 +15,8 @@ optimizer (its generator is in the checkpoint) and the simulation are determinis
 from __future__ import annotations
 
 import json
+import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,6 +25,7 @@ import numpy as np
 
 from tgpso.experiments.config import FIXED, RunConfig
 from tgpso.experiments.executors import Executor
+from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.experiments.records import (
     AppendLog,
     json_text,
@@ -37,20 +38,6 @@ from tgpso.optim import make_optimizer
 from tgpso.provenance import versions
 
 CHECKPOINT_FORMAT = 1
-ProgressFn = Callable[["Progress"], None]
-
-
-@dataclass(frozen=True)
-class Progress:
-    """What a progress display needs after each batch."""
-
-    label: str
-    iteration: int
-    evaluations: int
-    budget: int
-    best_reward: float
-    evals_per_s: float
-    eta_s: float
 
 
 @dataclass(frozen=True)
@@ -145,10 +132,25 @@ def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:
     return False
 
 
+def evaluations_done(out_dir: Path, config: RunConfig) -> int:
+    """Evaluations a run folder already holds, as a resume will count them: the whole budget
+    once finished, the checkpointed ones of a partial run (rows after the checkpoint are
+    evaluated again), 0 for a new run."""
+    paths = RunPaths(Path(out_dir))
+    if paths.result.exists():
+        return config.effective_budget
+    if paths.checkpoint.exists():
+        return int(read_json(paths.checkpoint)["evaluations"])
+    return 0
+
+
 def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
                      resume: bool = False, progress: ProgressFn | None = None,
                      label: str = "") -> dict[str, Any]:
-    """Run (or resume, or just read back) one optimisation; returns result.json's content."""
+    """Run (or resume, or just read back) one optimisation; returns result.json's content.
+
+    ``progress`` (if given) gets this run's ``Progress`` (``done`` of its budget, with
+    ``label``) once at the start and after every batch; a finished run reports nothing."""
     paths = RunPaths(Path(out_dir))
     if prepare_run_dir(paths, config, resume):
         return read_json(paths.result)
@@ -162,9 +164,11 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
         log.truncate(int(ck["csv_bytes"]))
     else:
         log.truncate(len(log.path.read_bytes().split(b"\n", 1)[0]) + 1)
-    best_reward = max((r["reward"] for r in read_rows(paths.evaluations)), default=0.0)
+    best_reward = max((r["reward"] for r in read_rows(paths.evaluations)), default=-math.inf)
     start, start_evals = time.perf_counter(), evaluations
     budget = config.effective_budget
+    if progress:
+        progress(Progress(evaluations, budget, label, _shown(best_reward)))
     while search.stop() is None:
         x = search.ask()
         iteration = search.iterations
@@ -179,16 +183,17 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
                                       "optimizer": search.state_dict()})
         best_reward = max([best_reward, *(r["reward"] for r in records)])
         if progress:
-            elapsed = time.perf_counter() - start
-            rate = (evaluations - start_evals) / max(elapsed, 1e-9)
-            progress(Progress(label, iteration, evaluations, budget, best_reward, rate,
-                              (budget - evaluations) / max(rate, 1e-9)))
+            progress(Progress(evaluations, budget, label, _shown(best_reward)))
     result = _result(config, paths, search)
     write_json(paths.result, result)
     write_json(paths.timing, {"wall_s": time.perf_counter() - start,
                               "evaluations_this_session": evaluations - start_evals,
                               "workers": executor.workers})
     return result
+
+
+def _shown(best_reward: float) -> float:
+    return best_reward if math.isfinite(best_reward) else math.nan
 
 
 def _result(config: RunConfig, paths: RunPaths, search: Any) -> dict[str, Any]:
