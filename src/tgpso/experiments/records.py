@@ -2,12 +2,15 @@
 
 Every file a run writes is a deterministic function of its configuration (no timestamps, no
 host names), so an interrupted-and-resumed run and an uninterrupted one produce the same bytes.
-Floats are written with ``repr`` (shortest text that round-trips exactly).
+Floats are written with ``repr`` (shortest text that round-trips exactly).  A log whose name
+ends in ``.gz`` (``GzipAppendLog``) is a gzip file of one member per appended batch: any gzip
+reader (``gzip.open``, ``pandas.read_csv``) reads the members as one CSV.
 """
 
 from __future__ import annotations
 
 import csv
+import gzip
 import io
 import json
 import math
@@ -76,8 +79,11 @@ def parse_value(text: str) -> Any:
 
 
 def read_rows(path: Path) -> list[dict[str, Any]]:
-    """Every row of an evaluations CSV as typed dicts (violations as lists)."""
-    with path.open(newline="") as fh:
+    """Every row of an evaluations CSV (gzip-compressed if its name ends in .gz) as typed dicts
+    (violations as lists)."""
+    opened = (gzip.open(path, "rt", newline="", encoding="utf-8") if path.suffix == ".gz"
+              else path.open(newline=""))
+    with opened as fh:
         rows = []
         for raw in csv.DictReader(fh):
             row = {k: parse_value(v) for k, v in raw.items()}
@@ -154,5 +160,48 @@ class AppendLog:
         text = "".join(format_row(r, self.columns) for r in records)
         with self.path.open("a") as fh:
             fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+
+
+def gzip_member(text: str) -> bytes:
+    """``text`` as one deterministic gzip member (no file name, no timestamp)."""
+    buf = io.BytesIO()
+    with gzip.GzipFile(filename="", mode="wb", fileobj=buf, mtime=0, compresslevel=9) as gz:
+        gz.write(text.encode("utf-8"))
+    return buf.getvalue()
+
+
+class GzipAppendLog(AppendLog):
+    """``AppendLog`` for a .csv.gz file: the header is the first gzip member and every
+    ``append`` adds one more, so the file can still be cut back to a checkpointed offset."""
+
+    def __init__(self, path: Path, columns: Sequence[str] = ROW_COLUMNS) -> None:
+        self.path = path
+        self.columns = tuple(columns)
+        if not path.exists():
+            self._write_new(gzip_member(header_line(self.columns)))
+
+    def header_size_bytes(self) -> int:
+        """Size of the header member (where an empty log ends)."""
+        return len(gzip_member(header_line(self.columns)))
+
+    def _write_new(self, data: bytes) -> None:
+        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
+                                   suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, self.path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    def append(self, records: Sequence[Mapping[str, Any]]) -> None:
+        data = gzip_member("".join(format_row(r, self.columns) for r in records))
+        with self.path.open("ab") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())

@@ -1,0 +1,146 @@
+"""The reward landscape of one terrain: a full grid over the search box, its local maxima, a
+bounded local polish from the best of them, and numerical error bars at the optimum.
+
+The grid is ``np.linspace`` over each axis of ``tgpso.gait.params.BOUNDS`` (both ends
+included; default 16 x 11 x 16 over L 0-0.3 m, H 0-0.2 m, f 0.5-2 Hz), evaluated in chunks of
+``chunk`` points in C order (f fastest, then H, then L).  The *reference optimum* is the best
+evaluation of the grid and the polish (``landscape_polish``); ``polish_gain`` is its reward
+minus the best grid point's.  Local maxima follow ``tgpso.analysis.landscape_maxima``.
+
+Files in the folder (``tgpso.analysis.landscape_load`` reads them back):
+
+- ``config.json``         the configuration a resume must match, and the versions;
+- ``evaluations.csv.gz``  one row per evaluation, appended (one gzip member per chunk or
+  polish step) and fsynced before the checkpoint: ``phase`` (grid | polish), ``eval_index``,
+  ``iL, iH, iF`` (grid indices, blank for polish), ``start`` (polish start, blank for grid),
+  then every column of ``tgpso.tasks.records.EVALUATION_COLUMNS``; floats exact (repr).
+  ``pandas.read_csv(path)`` reads it in one line;
+- ``checkpoint.json``     while running: how many rows / bytes of the data file are valid;
+- ``landscape.json``      axes, grid_shape, evaluations, best (the optimum's record: every key
+  of ``tgpso evaluate --json``'s record, plus its row's place), best_grid, polish_gain,
+  polish, local_maxima, numerics, config; written last (the folder is then finished);
+- ``timing.json``         wall-clock figures, the only file that differs between runs.
+
+A killed run resumes from its checkpoint (later bytes are cut off and evaluated again) to the
+same bytes, and 1 or N workers give the same bytes: the simulation is deterministic and there
+is no randomness here.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tgpso.analysis.landscape_load import EVALUATIONS_FILE, LANDSCAPE_FILE
+from tgpso.experiments.executors import make_executor
+from tgpso.experiments.landscape_config import (
+    COLUMNS,
+    DEFAULT_GRID,
+    LandscapeConfig,
+    ProgressFn,
+)
+from tgpso.experiments.landscape_run import LandscapeRun
+from tgpso.experiments.records import GzipAppendLog, json_text, read_json, write_json
+from tgpso.provenance import versions
+
+__all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
+
+
+@dataclass(frozen=True)
+class LandscapePaths:
+    """The files of a landscape folder."""
+
+    root: Path
+
+    @property
+    def config(self) -> Path:
+        return self.root / "config.json"
+
+    @property
+    def evaluations(self) -> Path:
+        return self.root / EVALUATIONS_FILE
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.root / "checkpoint.json"
+
+    @property
+    def landscape(self) -> Path:
+        return self.root / LANDSCAPE_FILE
+
+    @property
+    def timing(self) -> Path:
+        return self.root / "timing.json"
+
+
+def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bool:
+    """Create or check the folder; True if the landscape there is already finished."""
+    wanted = json.loads(json_text(config.to_dict()))
+    if paths.config.exists():
+        stored = read_json(paths.config).get("config")
+        if stored != wanted:
+            diff = sorted(k for k in wanted if stored is None or stored.get(k) != wanted[k])
+            raise ValueError(f"{paths.root} holds a different landscape configuration "
+                             f"(differs in: {', '.join(diff) or 'format'}); choose another --out")
+        if paths.landscape.exists():
+            return True
+        if not resume:
+            raise ValueError(f"{paths.root} holds an unfinished landscape of this "
+                             "configuration; add --resume to finish it")
+        return False
+    if paths.root.exists() and any(paths.root.iterdir()):
+        raise ValueError(f"{paths.root} exists and is not a tgpso landscape folder; choose "
+                         "another --out")
+    paths.root.mkdir(parents=True, exist_ok=True)
+    write_json(paths.config, {"terrain": config.terrain.name, "grid_shape": list(config.grid),
+                              "config": wanted, "versions": versions()})
+    return False
+
+
+def _open_log(paths: LandscapePaths) -> GzipAppendLog:
+    """The data file cut back to its last checkpoint (rows after it are evaluated again)."""
+    log = GzipAppendLog(paths.evaluations, COLUMNS)
+    if paths.checkpoint.exists():
+        log.truncate(int(read_json(paths.checkpoint)["csv_bytes"]))
+    else:
+        log.truncate(log.header_size_bytes())
+    return log
+
+
+def run_landscape(config: LandscapeConfig, out_dir: Path, *, executor: str = "local",
+                  workers: int = 2, address: str | None = None, resume: bool = False,
+                  progress: ProgressFn | None = None) -> dict[str, Any]:
+    """Run (or resume, or just read back) a landscape; returns landscape.json's content.
+
+    ``executor``, ``workers`` and ``address`` choose where the grid and the polish run
+    (``make_executor``); they never change the files."""
+    paths = LandscapePaths(Path(out_dir))
+    if _prepare(paths, config, resume):
+        paths.checkpoint.unlink(missing_ok=True)  # left by a crash after the last write
+        return read_json(paths.landscape)
+    run = LandscapeRun(config, _open_log(paths), paths.checkpoint, progress)
+    start = time.perf_counter()
+    pool = make_executor(executor, config.terrain, config.evaluator, workers, address)
+    try:
+        run.evaluate_grid(pool)
+        grid_s = time.perf_counter() - start
+        run.polish(pool)
+    finally:
+        pool.close()
+    polish_s = time.perf_counter() - start - grid_s
+    run.evaluate_numerics()
+    summary = {**run.summary(), "config": json.loads(json_text(config.to_dict()))}
+    write_json(paths.landscape, summary)
+    paths.checkpoint.unlink(missing_ok=True)
+    wall_s = time.perf_counter() - start
+    write_json(paths.timing, {
+        "wall_s": wall_s, "grid_wall_s": grid_s, "polish_wall_s": polish_s,
+        "numerics_wall_s": wall_s - grid_s - polish_s,
+        "evaluations_this_session": run.session_evaluations,
+        "grid_evaluations_this_session": run.session_grid_evaluations,
+        "grid_evals_per_s": run.session_grid_evaluations / max(grid_s, 1e-9),
+        "workers": workers, "executor": executor})
+    return summary

@@ -1,0 +1,75 @@
+"""The configuration of a landscape (``tgpso landscape``): the grid, the polish, the settings
+every evaluation uses; validated, serialisable, and the columns of its data file."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tgpso.analysis.landscape_load import PLACE_COLUMNS
+from tgpso.gait.params import BOUNDS
+from tgpso.ground import GroundModel
+from tgpso.tasks import EvaluatorSettings
+from tgpso.tasks.records import EVALUATION_COLUMNS
+
+__all__ = ["COLUMNS", "DEFAULT_GRID", "FORMAT", "LandscapeConfig", "ProgressFn"]
+
+FORMAT = 1
+DEFAULT_GRID = (16, 11, 16)
+"""Grid points along L, H and f: 2 cm, 2 cm and 0.1 Hz apart."""
+COLUMNS = (*PLACE_COLUMNS, *EVALUATION_COLUMNS)
+"""Columns of evaluations.csv.gz."""
+ProgressFn = Callable[[int, int], None]
+"""progress(done, total): evaluations done so far and in all (total shrinks when a polish
+start stops before its budget)."""
+
+
+@dataclass(frozen=True)
+class LandscapeConfig:
+    """One landscape: the grid, the polish and the settings every evaluation uses."""
+
+    terrain: GroundModel
+    grid: tuple[int, int, int] = DEFAULT_GRID
+    evaluator: EvaluatorSettings = field(default_factory=EvaluatorSettings)
+    polish_starts: int = 3
+    """Local polishes from the best maxima (0: none)."""
+    polish_evaluations: int = 60
+    """Simulations each polish may spend."""
+    numerics: bool = True
+    """Re-evaluate the optimum at half the time step (and on exact rock) afterwards."""
+    chunk: int = 64
+    """Grid points per batch (and per checkpoint)."""
+
+    def __post_init__(self) -> None:
+        if len(self.grid) != 3 or not all(isinstance(n, int) for n in self.grid):
+            raise ValueError(f"landscape: grid must be 3 whole numbers NL,NH,NF, got {self.grid}")
+        if min(self.grid) < 2:
+            raise ValueError("landscape: every grid axis needs at least 2 points (both ends "
+                             f"of the box), got {'x'.join(map(str, self.grid))}")
+        if self.polish_starts < 0 or self.polish_evaluations < 1 or self.chunk < 1:
+            raise ValueError("landscape: need polish_starts >= 0, polish_evaluations >= 1 "
+                             "and chunk >= 1")
+
+    def axes(self) -> tuple[np.ndarray, ...]:
+        """Grid values of L (m), H (m), f (Hz)."""
+        return tuple(np.linspace(lo, hi, n) for (lo, hi), n in zip(BOUNDS, self.grid,
+                                                                    strict=True))
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.grid)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Everything a resume must match (no worker counts: they never change results)."""
+        return {"format": FORMAT, "terrain": self.terrain.as_dict(), "grid": list(self.grid),
+                "bounds": [list(b) for b in BOUNDS], "chunk": self.chunk,
+                "polish_starts": self.polish_starts,
+                "polish_evaluations": self.polish_evaluations, "numerics": self.numerics,
+                "evaluator": dataclasses.asdict(self.evaluator)}
+
+
