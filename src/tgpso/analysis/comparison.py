@@ -2,9 +2,11 @@
 folder's compact data alone.
 
 - ``write_report(results_dir, out_dir)`` reads ``compare.json``, ``data/`` (see ``dataset``)
-  and, when present, ``cross_terrain.csv``, and writes ``table3.csv``, ``table2.csv``,
-  ``stats.csv``, ``convergence.csv``, ``reseeding.csv``, ``figures/*.png`` and ``report.md``
-  into ``out_dir``.  The same folder gives the same bytes (``tgpso report``).
+  and, when present, ``cross_terrain.csv`` and ``landscape/<terrain>/landscape.json`` (see
+  ``landscape_gap``), and writes ``table3.csv``, ``table2.csv``, ``stats.csv``,
+  ``convergence.csv``, ``reseeding.csv``, ``gap.csv`` (only with a landscape),
+  ``figures/*.png`` and ``report.md`` into ``out_dir``.  The same folder gives the same
+  bytes (``tgpso report``).
 - ``write_comparison(compare_dir)`` first exports ``data/`` from the run folders
   (``runs/``), then writes the report into the comparison folder itself.
 
@@ -20,6 +22,13 @@ from pathlib import Path
 
 from tgpso.analysis.convergence import CONVERGENCE_COLUMNS, convergence_rows
 from tgpso.analysis.dataset import export_dataset, load_dataset
+from tgpso.analysis.landscape_gap import (
+    GAP_COLUMNS,
+    GAP_FILE,
+    GAP_TOLERANCE,
+    gap_rows,
+    read_references,
+)
 from tgpso.analysis.load import Comparison
 from tgpso.analysis.notes import results_notes
 from tgpso.analysis.report import ReportInputs, render_report
@@ -69,6 +78,7 @@ def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Seque
     stats = stats_rows(comparison, reference, alpha)
     convergence = convergence_rows(comparison)
     reseeding = reseed_rows(comparison, reference)
+    gap = gap_rows(comparison, read_references(results_dir, comparison), GAP_TOLERANCE)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = {
         "table3": write_csv(out_dir / "table3.csv", TABLE3_COLUMNS, table3),
@@ -78,11 +88,14 @@ def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Seque
                                  convergence),
         "reseeding": write_csv(out_dir / "reseeding.csv", RESEED_COLUMNS, reseeding),
     }
+    if gap:
+        written["gap"] = write_csv(out_dir / GAP_FILE, GAP_COLUMNS, gap)
     drawn = _draw(comparison, out_dir, reference) if figures else {}
     inputs = ReportInputs(comparison=comparison, table3=table3, table2=table2, stats=stats,
                           convergence=convergence, reseeding=reseeding, figures=drawn,
                           reference=reference, alpha=alpha,
-                          missing_figures="" if figures else "figures were not requested")
+                          missing_figures="" if figures else "figures were not requested",
+                          gap=gap, gap_tolerance=GAP_TOLERANCE)
     report = out_dir / "report.md"
     all_notes = [*results_notes(results_dir, comparison.meta), *notes]
     report.write_text(render_report(inputs, out_dir, all_notes), encoding="utf-8")

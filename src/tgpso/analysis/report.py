@@ -37,6 +37,9 @@ class ReportInputs:
     alpha: float = 0.05
     missing_figures: str = ""
     """Why figures are absent (only when they were not requested); empty when drawn."""
+    gap: Sequence[Row] = ()
+    """gap.csv's rows (``landscape_gap``); the report has its section only when present."""
+    gap_tolerance: float = 0.005
 
 
 def _num(value: object, digits: int = 3) -> str:
@@ -146,6 +149,47 @@ def _convergence(rows: Sequence[Row]) -> str:
     return markdown_table(headers, body)
 
 
+def _gap(rows: Sequence[Row], tolerance: float) -> str:
+    headers = ["terrain", "reference reward (L m, H m, f Hz)", "method",
+               "gap median (IQR)", "gap min / max", f"within {tolerance:.1%}"]
+    body = [[str(r["terrain"]),
+             f"{_float(r['reference_reward']):.4f} ({_float(r['reference_step_length_m']):.3f}, "
+             f"{_float(r['reference_step_height_m']):.3f}, "
+             f"{_float(r['reference_step_frequency_hz']):.2f})",
+             display_name(str(r["algorithm"])),
+             f"{_float(r['gap_median']):+.4f} ({_float(r['gap_iqr']):.4f})",
+             f"{_float(r['gap_min']):+.4f} / {_float(r['gap_max']):+.4f}",
+             f"{r['within_tolerance']}/{r['n_seeds']} ({_float(r['share_within']):.0%})"]
+            for r in rows]
+    return markdown_table(headers, body)
+
+
+def _gap_section(inputs: ReportInputs) -> list[str]:
+    if not inputs.gap:
+        return []
+    return ["## Gap to the reference optimum", "",
+            "A terrain's reference optimum is the best gait of a full grid over the search box "
+            "and a bounded local polish from the grid's best local maxima (`tgpso landscape`, "
+            "stored in `landscape/<terrain>/landscape.json`). Gap = reference reward minus each "
+            "run's best reward (positive: below the optimum; negative: the run beat it); median "
+            "and inter-quartile range over seeds, and the seeds whose gap is at most "
+            f"{inputs.gap_tolerance:.1%} of the reference reward.", "",
+            _gap(inputs.gap, inputs.gap_tolerance), "", *_gap_cautions(inputs.gap)]
+
+
+def _gap_cautions(rows: Sequence[Row]) -> list[str]:
+    """One caution per terrain whose landscape was made with other settings."""
+    lines = []
+    for terrain in dict.fromkeys(str(r["terrain"]) for r in rows):
+        differ = next(str(r.get("settings_differ") or "") for r in rows
+                      if r["terrain"] == terrain)
+        if differ:
+            lines += [f"Caution: the {terrain} landscape's settings differ from this "
+                      f"comparison's in {differ.replace(';', ', ')}, so its optimum may be "
+                      "another problem's.", ""]
+    return lines
+
+
 def _provenance(comparison: Comparison) -> str:
     meta = comparison.meta
     parts = [f"{len(comparison.terrains)} terrains ({', '.join(comparison.terrains)})",
@@ -244,5 +288,5 @@ def render_report(inputs: ReportInputs, base: Path, notes: Sequence[str] = ()) -
               _reseeding(inputs.reseeding) if inputs.reseeding else f"No {ref} runs.", "",
               "## Convergence (best fitness within 1% of the run's final best)", "",
               _convergence(inputs.convergence) if inputs.convergence else "No searching runs.",
-              "", "## Figures", "", *_figures(inputs, base)]
+              "", *_gap_section(inputs), "## Figures", "", *_figures(inputs, base)]
     return "\n".join(lines).rstrip() + "\n"

@@ -102,7 +102,7 @@ def polish_from(start: int, index: Index, axes: Sequence[np.ndarray], rewards: n
     grows with this start's simulations); ``simulate(gait, start)`` evaluates one new gait."""
     low, high = (np.array([b[k] for b in BOUNDS]) for k in (0, 1))
     simplex = initial_simplex(index, axes, rewards)
-    x0 = tuple(float(v) for v in simplex[0])
+    x0: Gait = (float(simplex[0][0]), float(simplex[0][1]), float(simplex[0][2]))
     best_reward, best_gait, used = known[x0], x0, 0
 
     def objective(x: np.ndarray) -> float:
