@@ -89,9 +89,13 @@ def run(args: argparse.Namespace) -> int:
                              polish_starts=args.polish_starts,
                              polish_evaluations=args.polish_evals,
                              numerics=not args.no_numerics)
-    if args.results is not None and not (args.results / "compare.json").is_file():
-        raise UsageError(f"--results: {args.results} is not a compare/reproduce results folder "
-                         "(no compare.json)")
+    if args.results is not None:  # checked before the long run, not after it
+        if not (args.results / "compare.json").is_file():
+            raise UsageError(f"--results: {args.results} is not a compare/reproduce results "
+                             "folder (no compare.json)")
+        from tgpso.analysis.landscape_figures import method_bests
+
+        method_bests(args.results, config.terrain.name)
     summary = run_landscape(config, args.out, executor=args.executor, workers=args.workers,
                             address=args.address, resume=args.resume,
                             progress=progress_line(args.quiet or args.json))
