@@ -27,23 +27,23 @@ def write_synthetic_landscape(folder: Path) -> Path:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(columns)
-    rows = []
+    rows: list[tuple[float, list[float]]] = []
     for flat, index in enumerate(np.ndindex(*(len(a) for a in AXES))):
         gait = [float(a[i]) for a, i in zip(AXES, index, strict=True)]
         reward = 0.0 if flat == 0 else 1.0 - abs(gait[0] - 0.2) - abs(gait[2] - 1.0) / 3
-        rows.append({"reward": reward, "gait": gait})
+        rows.append((reward, gait))
         writer.writerow(["grid", flat, *index, "", *gait, reward, 0.5, 0.6, 0.7, 1.2, 1e-5,
                          "true" if flat == 0 else "false", "nan state, at once" if flat == 0
                          else ""])
     (folder / "evaluations.csv.gz").write_bytes(gzip.compress(buf.getvalue().encode()))
-    best = max(rows, key=lambda r: r["reward"])
-    record = dict(zip(("step_length_m", "step_height_m", "step_frequency_hz"), best["gait"],
+    best_reward, best_gait = max(rows, key=lambda r: r[0])
+    record = dict(zip(("step_length_m", "step_height_m", "step_frequency_hz"), best_gait,
                       strict=True))
     (folder / "landscape.json").write_text(json.dumps({
         "terrain": "rock", "axes": {k: a.tolist() for k, a in zip(
             ("step_length_m", "step_height_m", "step_frequency_hz"), AXES, strict=True)},
-        "grid_shape": [3, 2, 4], "best": {**record, "reward": best["reward"]},
-        "best_grid": {**record, "reward": best["reward"]}}))
+        "grid_shape": [3, 2, 4], "best": {**record, "reward": best_reward},
+        "best_grid": {**record, "reward": best_reward}}))
     return folder
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import gzip
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -71,7 +72,7 @@ class _Stop(Exception):
     pass
 
 
-def _stop_after(count: int):  # type: ignore[no-untyped-def]
+def _stop_after(count: int) -> Callable[[int, int], None]:
     def progress(done: int, total: int) -> None:
         if done >= count:
             raise _Stop
