@@ -4,8 +4,6 @@ local maxima, a local polish, numerical error bars at the optimum, and figures."
 from __future__ import annotations
 
 import argparse
-import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -65,23 +63,6 @@ def parse_grid(text: str) -> tuple[int, int, int]:
     return values[0], values[1], values[2]
 
 
-def progress_line(quiet: bool) -> Callable[[int, int], None] | None:
-    """progress(done, total) as one status line on stderr (redrawn in place on a TTY)."""
-    if quiet:
-        return None
-    tty = sys.stderr.isatty()
-
-    def show(done: int, total: int) -> None:
-        line = f"landscape: {done}/{total} evaluations"
-        if tty:
-            sys.stderr.write("\r\x1b[2K" + line + ("\n" if done >= total else ""))
-        elif done >= total:
-            sys.stderr.write(line + "\n")
-        sys.stderr.flush()
-
-    return show
-
-
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
     config = LandscapeConfig(terrain=args.terrain, grid=parse_grid(args.grid),
@@ -96,9 +77,12 @@ def run(args: argparse.Namespace) -> int:
         from tgpso.analysis.landscape_figures import method_bests
 
         method_bests(args.results, config.terrain.name)
-    summary = run_landscape(config, args.out, executor=args.executor, workers=args.workers,
-                            address=args.address, resume=args.resume,
-                            progress=progress_line(args.quiet or args.json))
+    from tgpso.cli.progress import overall_bar
+
+    with overall_bar(None, "landscape", args.quiet or args.json) as bar:
+        summary = run_landscape(config, args.out, executor=args.executor,
+                                workers=args.workers, address=args.address,
+                                resume=args.resume, progress=bar.update_to)
     figures: dict[str, Path] = {}
     if not args.no_figures:
         from tgpso.analysis.landscape_figures import write_landscape_figures
