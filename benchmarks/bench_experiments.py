@@ -5,6 +5,10 @@
 - the simulation alone for the same 600 gaits (the Evaluator in batches of 20, 2 rollout
   threads, no optimizer, no files, no processes): the run's overhead is the difference
   (optimizer, logging, checkpointing, process pool and its start-up);
+- the raw MuJoCo rate (C rollout loop, one thread) on 40 of the run's own gaits, measured in
+  the same run, and the 2-worker wall time normalised to the issue's reference rate:
+  wall x raw / 64 000 steps/s (the target, 25 s, was set at 64k steps/s per thread);
+- the physics steps the run simulated, against protocol 1's 600 x 6000;
 - optionally (--reproduce) the wall time of `tgpso reproduce --quick`.
 
     python benchmarks/bench_experiments.py [--reproduce] [--json]
@@ -55,6 +59,23 @@ def simulation_only(rows: list[dict]) -> float:
         return time.perf_counter() - t0
 
 
+REFERENCE_RAW_STEPS_PER_S = 64_000.0
+
+
+def raw_rate(rows: list[dict], n: int = 40) -> tuple[float, int]:
+    """(raw C-rollout steps/s on ``n`` of the run's gaits, steps of all the run's gaits)."""
+    gaits = [GaitParams(r["step_length_m"], r["step_height_m"], r["step_frequency_hz"])
+             for r in rows]
+    with Evaluator(resolve_terrain("rock"), nthread=1) as ev:
+        total = sum(ev.n_steps(g) for g in gaits)
+        sample = gaits[:: max(1, len(gaits) // n)][:n]
+        controls = [ev.control(g)[0] for g in sample]
+        t0 = time.perf_counter()
+        for c in controls:
+            ev.sim.open_loop_one(c)
+        return sum(len(c) for c in controls) / (time.perf_counter() - t0), total
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--reproduce", action="store_true", help="also time reproduce --quick")
@@ -68,7 +89,14 @@ def main() -> None:
             out[f"run600_wall_s_{workers}"] = total
             out[f"run600_wall_s_{workers}_excl_startup"] = run
             out[f"evals_per_s_{workers}"] = 600 / run
-        sim = simulation_only(read_rows(tmp / "w2" / "evaluations.csv"))
+        rows = read_rows(tmp / "w2" / "evaluations.csv")
+        raw, steps = raw_rate(rows)
+        out["raw_steps_per_s"] = raw
+        out["run600_steps"] = steps
+        out["run600_steps_over_protocol1"] = steps / (600 * 6000)
+        out["run600_wall_s_2_normalised"] = (out["run600_wall_s_2_excl_startup"] * raw
+                                             / REFERENCE_RAW_STEPS_PER_S)
+        sim = simulation_only(rows)
         out["simulation_only_s_2threads"] = sim
         out["overhead_fraction_2"] = out["run600_wall_s_2_excl_startup"] / sim - 1
         out["speedup_2_over_1"] = out["evals_per_s_2"] / out["evals_per_s_1"]

@@ -8,14 +8,16 @@ unfinished one, and starts the rest; a folder holding a different grid is refuse
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tgpso.experiments.config import RunConfig, evaluations_per_iteration
-from tgpso.experiments.executors import make_executor
-from tgpso.experiments.progress import GridTally, ProgressFn
+from tgpso.experiments.executors import Executor, make_executor
+from tgpso.experiments.progress import GridTally, Progress, ProgressFn
 from tgpso.experiments.records import json_text, read_json, write_json
 from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
@@ -130,21 +132,58 @@ def run_comparison(config: CompareConfig, root: Path, *, executor: str = "local"
                       {run_label(c): evaluations_done(_run_dir(root, c), c)
                        for c in config.cells()}, config.total_evaluations)
     tally.start()
-    results = []
+    results: list[dict[str, Any]] = []
     for terrain in config.terrains:
         pool = make_executor(executor, terrain, config.evaluator, workers, address)
         try:
-            for algorithm in config.algorithms:
-                for seed in config.seeds:
-                    run = config.run_config(terrain, algorithm, seed)
-                    label = run_label(run)
-                    result = run_optimization(run, _run_dir(root, run), pool, resume=True,
-                                              progress=tally.run_hook(label), label=label)
-                    tally.set(label, run.effective_budget, float(result["best"]["reward"]))
-                    results.append(result)
+            runs = [config.run_config(terrain, a, s)
+                    for a in config.algorithms for s in config.seeds]
+            results.extend(_run_all(runs, root, pool, tally, workers))
         finally:
             pool.close()
     return results
+
+
+def _run_all(runs: Sequence[RunConfig], root: Path, pool: Executor, tally: GridTally,
+             at_once: int) -> list[dict[str, Any]]:
+    """Every run of one terrain, ``at_once`` at a time sharing ``pool``, results in order.
+
+    Runs at once keep the workers busy while a sequential method (one evaluation per step)
+    evaluates or an optimizer thinks in this process.  Each run depends only on its own
+    evaluations: the same bits as one at a time.  Ctrl-C stops each run after its next
+    checkpoint."""
+    stop = threading.Event()
+
+    def one(run: RunConfig) -> dict[str, Any]:
+        if stop.is_set():
+            raise KeyboardInterrupt
+        label = run_label(run)
+        result = run_optimization(run, _run_dir(root, run), pool, resume=True,
+                                  progress=_stoppable(tally.run_hook(label), stop),
+                                  label=label)
+        tally.set(label, run.effective_budget, float(result["best"]["reward"]))
+        return result
+
+    threads = ThreadPoolExecutor(max_workers=max(1, at_once))
+    try:
+        return list(threads.map(one, runs))
+    except BaseException:
+        stop.set()
+        raise
+    finally:
+        threads.shutdown(wait=True, cancel_futures=True)
+
+
+def _stoppable(hook: Callable[[Progress], None], stop: threading.Event,
+               ) -> Callable[[Progress], None]:
+    """``hook``, then stop the run (it has just written its checkpoint) if asked to."""
+
+    def report(p: Progress) -> None:
+        hook(p)
+        if stop.is_set():
+            raise KeyboardInterrupt
+
+    return report
 
 
 def parse_list(text: str, what: str, allowed: Sequence[str] | None = None) -> tuple[str, ...]:

@@ -12,6 +12,7 @@ that dies (killed, out of memory) is replaced and its share of the batch evaluat
 from __future__ import annotations
 
 import multiprocessing
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -118,6 +119,7 @@ class LocalExecutor:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers
         self._args = (terrain, settings)
+        self._lock = threading.Lock()
         self._pool = self._new_pool()
         self.restarts = 0
 
@@ -133,17 +135,24 @@ class LocalExecutor:
         return evaluate_balanced(list(gaits), self._args[1], self.workers, self._attempt)
 
     def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
-        futures = {i: self._pool.submit(_evaluate_chunk, c) for i, c in chunks.items()}
+        pool = self._pool  # several runs may share this executor from their own threads
         done: dict[int, list[Record] | None] = {}
+        try:
+            futures = {i: pool.submit(_evaluate_chunk, c) for i, c in chunks.items()}
+        except BrokenProcessPool:
+            futures = {}
+            done = dict.fromkeys(chunks)
         for i, fut in futures.items():
             try:
                 done[i] = fut.result()
             except BrokenProcessPool:
                 done[i] = None
         if any(r is None for r in done.values()):  # a worker died: replace the whole pool
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = self._new_pool()
-            self.restarts += 1
+            with self._lock:
+                if self._pool is pool:  # once, whichever run noticed first
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    self._pool = self._new_pool()
+                    self.restarts += 1
         return done
 
     def close(self) -> None:

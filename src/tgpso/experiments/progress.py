@@ -10,6 +10,7 @@ the caller's business: the command line adapts it to tqdm in ``cli/progress.py``
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -39,6 +40,7 @@ class GridTally:
 
     def __init__(self, progress: ProgressFn, done_by_run: dict[str, int], total: int) -> None:
         self._progress = progress
+        self._lock = threading.Lock()  # runs of a grid report from several threads
         self._by_run = dict(done_by_run)
         self.done = sum(self._by_run.values())
         self.total = total
@@ -49,9 +51,10 @@ class GridTally:
 
     def set(self, label: str, done: int, best_reward: float = math.nan) -> None:
         """Run ``label`` now holds ``done`` evaluations; report the grid's state."""
-        self.done += done - self._by_run[label]
-        self._by_run[label] = done
-        self._progress(Progress(self.done, self.total, label, best_reward))
+        with self._lock:
+            self.done += done - self._by_run[label]
+            self._by_run[label] = done
+            self._progress(Progress(self.done, self.total, label, best_reward))
 
     def run_hook(self, label: str) -> ProgressFn:
         return lambda p: self.set(label, p.done, p.best_reward)
