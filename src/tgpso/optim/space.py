@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.stats import qmc
 
 FloatArray = NDArray[np.float64]
 
@@ -90,6 +89,8 @@ def latin_hypercube(n: int, dim: int, rng: np.random.Generator) -> FloatArray:
     if n < 1 or dim < 1:
         raise ValueError(f"latin_hypercube: need n >= 1 and dim >= 1, got n={n}, dim={dim}")
     seed = int(rng.integers(0, 2**63 - 1))
+    from scipy.stats import qmc  # here: scipy.stats costs seconds to import in every worker
+
     return np.asarray(qmc.LatinHypercube(d=dim, rng=seed).random(n), dtype=float)
 
 
