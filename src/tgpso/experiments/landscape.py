@@ -43,8 +43,13 @@ from tgpso.experiments.landscape_config import (
     ProgressFn,
 )
 from tgpso.experiments.landscape_run import LandscapeRun
-from tgpso.experiments.records import GzipAppendLog, json_text, read_json, write_json
-from tgpso.provenance import versions
+from tgpso.experiments.records import (
+    GzipAppendLog,
+    json_text,
+    prepare_folder,
+    read_json,
+    write_json,
+)
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
 
@@ -78,26 +83,9 @@ class LandscapePaths:
 
 def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bool:
     """Create or check the folder; True if the landscape there is already finished."""
-    wanted = json.loads(json_text(config.to_dict()))
-    if paths.config.exists():
-        stored = read_json(paths.config).get("config")
-        if stored != wanted:
-            diff = sorted(k for k in wanted if stored is None or stored.get(k) != wanted[k])
-            raise ValueError(f"{paths.root} holds a different landscape configuration "
-                             f"(differs in: {', '.join(diff) or 'format'}); choose another --out")
-        if paths.landscape.exists():
-            return True
-        if not resume:
-            raise ValueError(f"{paths.root} holds an unfinished landscape of this "
-                             "configuration; add --resume to finish it")
-        return False
-    if paths.root.exists() and any(paths.root.iterdir()):
-        raise ValueError(f"{paths.root} exists and is not a tgpso landscape folder; choose "
-                         "another --out")
-    paths.root.mkdir(parents=True, exist_ok=True)
-    write_json(paths.config, {"terrain": config.terrain.name, "grid_shape": list(config.grid),
-                              "config": wanted, "versions": versions()})
-    return False
+    header = {"terrain": config.terrain.name, "grid_shape": list(config.grid)}
+    return prepare_folder(paths.root, paths.config, paths.landscape,
+                          json.loads(json_text(config.to_dict())), "landscape", header, resume)
 
 
 def _open_log(paths: LandscapePaths) -> GzipAppendLog:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from tgpso.provenance import versions
 from tgpso.tasks.records import EVALUATION_COLUMNS
 
 RUN_COLUMNS = ("eval_index", "iteration", "index")
@@ -205,3 +206,30 @@ class GzipAppendLog(AppendLog):
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
+
+
+def prepare_folder(root: Path, config_file: Path, finished_file: Path, wanted: Any,
+                   kind: str, header: dict[str, Any], resume: bool) -> bool:
+    """Create or check a resumable results folder of one ``kind`` ("run", "landscape").
+
+    ``wanted`` is the normalised configuration a resume must match; ``header`` goes beside it
+    into ``config_file`` of a new folder.  True if ``finished_file`` says the work there is
+    done; ValueError (one line) for another configuration, an unfinished folder without
+    ``resume``, or a non-empty folder that is not of this kind."""
+    if config_file.exists():
+        stored = read_json(config_file).get("config")
+        if stored != wanted:
+            diff = sorted(k for k in wanted if stored is None or stored.get(k) != wanted[k])
+            raise ValueError(f"{root} holds a different {kind} configuration (differs in: "
+                             f"{', '.join(diff) or 'format'}); choose another --out")
+        if finished_file.exists():
+            return True
+        if not resume:
+            raise ValueError(f"{root} holds an unfinished {kind} of this configuration; "
+                             "add --resume to finish it")
+        return False
+    if root.exists() and any(root.iterdir()):
+        raise ValueError(f"{root} exists and is not a tgpso {kind} folder; choose another --out")
+    root.mkdir(parents=True, exist_ok=True)
+    write_json(config_file, {**header, "config": wanted, "versions": versions()})
+    return False

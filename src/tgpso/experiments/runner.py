@@ -29,13 +29,13 @@ from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.experiments.records import (
     AppendLog,
     json_text,
+    prepare_folder,
     read_json,
     read_rows,
     write_json,
 )
 from tgpso.gait.params import BOUNDS, FIXED_GAIT
 from tgpso.optim import make_optimizer
-from tgpso.provenance import versions
 
 CHECKPOINT_FORMAT = 1
 
@@ -110,26 +110,10 @@ def _normalised(config: RunConfig) -> Any:
 
 def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:
     """Create or check the folder; True if the run there is already finished."""
-    wanted = _normalised(config)
-    if paths.config.exists():
-        stored = read_json(paths.config).get("config")
-        if stored != wanted:
-            diff = sorted(k for k in wanted if stored is None or stored.get(k) != wanted[k])
-            raise ValueError(f"{paths.root} holds a different run configuration (differs in: "
-                             f"{', '.join(diff) or 'format'}); choose another --out")
-        if paths.result.exists():
-            return True
-        if not resume:
-            raise ValueError(f"{paths.root} holds an unfinished run of this configuration; "
-                             "add --resume to finish it")
-        return False
-    if paths.root.exists() and any(paths.root.iterdir()):
-        raise ValueError(f"{paths.root} exists and is not a tgpso run folder; choose another --out")
-    paths.root.mkdir(parents=True, exist_ok=True)
     summary = {"algorithm": config.algorithm, "terrain": config.terrain.name, "seed": config.seed,
                "budget": config.effective_budget, "population": config.population}
-    write_json(paths.config, {**summary, "config": wanted, "versions": versions()})
-    return False
+    return prepare_folder(paths.root, paths.config, paths.result, _normalised(config), "run",
+                          summary, resume)
 
 
 def evaluations_done(out_dir: Path, config: RunConfig) -> int:
