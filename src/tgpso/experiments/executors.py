@@ -3,10 +3,10 @@
 An executor is bound to one terrain and one set of evaluator settings; ``evaluate(gaits)``
 returns one record per gait, in order.  Gaits walk different lengths (protocol 2), so a batch
 is dealt to the workers by walking time (``balanced_split``), not in contiguous halves.  Each
-worker builds its own ``Evaluator`` once.  The
-simulation is deterministic and every rollout independent, so the records do not depend on how
-the gaits are split over workers: 1 or N workers, local or Ray, give the same bits.  A worker
-that dies (killed, out of memory) is replaced and its share of the batch evaluated again.
+worker builds its own ``Evaluator`` once.  The simulation is deterministic and every rollout
+independent, so the records do not depend on how the gaits are split over workers: 1 or N
+workers, local or Ray, give the same bits.  A worker that dies (killed, out of memory) is
+replaced and its share of the batch evaluated again.
 """
 
 from __future__ import annotations
@@ -58,10 +58,9 @@ def evaluate_balanced(gaits: Sequence[Gait], settings: EvaluatorSettings, parts:
     costs = [protocol.walk_s_for(GaitParams.from_tuple(g)) for g in gaits]
     index = balanced_split(costs, parts)
     records = evaluate_with_retries([[gaits[i] for i in chunk] for chunk in index], attempt)
-    out: list[Record | None] = [None] * len(gaits)
-    for i, rec in zip((i for chunk in index for i in chunk), records, strict=True):
-        out[i] = rec
-    return [r for r in out if r is not None]
+    order = [i for chunk in index for i in chunk]  # where each record's gait stood
+    by_gait = dict(zip(order, records, strict=True))
+    return [by_gait[i] for i in range(len(gaits))]
 
 
 def evaluate_with_retries(

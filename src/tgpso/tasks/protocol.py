@@ -71,16 +71,6 @@ class Protocol:
                 f"{self.min_window_cycles} measured cycles"
             )
 
-    def describe(self) -> str:
-        """One sentence for reports and help texts."""
-        if self.walk_s is not None:
-            return (f"protocol 1: every gait walks {self.walk_s:g} s after {self.settle_s:g} s "
-                    f"of standing; the first {self.ramp_cycles} cycle(s) ramp in and the "
-                    "metrics use the whole cycles that fit after them")
-        return (f"protocol 2: after {self.settle_s:g} s of standing each gait walks "
-                f"{self.ramp_cycles} ramp-in cycle(s), then whole measured cycles lasting at "
-                f"least {self.min_window_s:g} s and {self.min_window_cycles} cycles")
-
     def window_cycles(self, gait: GaitParams) -> int:
         """Measured cycles of ``gait``."""
         period = gait.period_s
