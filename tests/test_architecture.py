@@ -7,6 +7,8 @@ up fails here before it becomes a cycle or a pure function that needs a simulato
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -112,3 +114,29 @@ def test_only_cli_draws_progress() -> None:
     for path in MODULES:
         if _unit(path) != "cli":
             assert "tqdm" not in {n.split(".")[0] for n in _imports(path)}, path.name
+
+
+_LOADED = """
+import sys
+from tgpso.cli import build_parser
+from tgpso.gait.params import GaitParams
+from tgpso.ground import resolve_terrain
+from tgpso.tasks import Evaluator
+
+build_parser()
+with Evaluator(resolve_terrain(sys.argv[1])) as evaluator:
+    evaluator.evaluate([GaitParams(0.1, 0.05, 2.0)])
+print(" ".join(m for m in ("numba", "scipy.stats", "scipy.optimize", "scipy.ndimage")
+               if m in sys.modules))
+"""
+
+
+@pytest.mark.parametrize(("terrain", "heavy"), [("rock", ""), ("dry-sand", "numba")])
+def test_the_command_line_and_a_walk_load_the_compiler_only_for_soil(terrain: str,
+                                                                     heavy: str) -> None:
+    """Starting ``tgpso`` and walking on rigid ground load neither numba (the soil engine's
+    compiler) nor SciPy's statistics, optimisation or image modules: each costs a second or
+    more of every command's start and of every worker's; soil loads numba, and only it."""
+    out = subprocess.run([sys.executable, "-c", _LOADED, terrain], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.strip() == heavy

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tgpso.ground.soil_law import CONTACT, FN, FP_DEPTH, FP_X, FP_Y, STATE_WIDTH
+from tgpso.ground.soil_state import CONTACT, FN, FP_DEPTH, FP_X, FP_Y, STATE_WIDTH
 from tgpso.render.encode import check_writer, strip_indices
 from tgpso.render.frames import frame_rows
 from tgpso.render.overlays import Overlays, footprints_at

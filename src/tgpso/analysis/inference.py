@@ -25,7 +25,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats as sps
+import scipy  # scipy.stats loads on first use (seconds): not when a command only imports this
 
 __all__ = [
     "BOOTSTRAP_RESAMPLES",
@@ -101,18 +101,18 @@ def mann_whitney(x: Sequence[float] | Array, y: Sequence[float] | Array,
     """Mann-Whitney U of x against y (U counts pairs with x > y, ties 1/2); exact p."""
     x, y = _samples(x, y)
     if np.unique(np.concatenate([x, y])).size == x.size + y.size:
-        result = sps.mannwhitneyu(x, y, alternative=alternative, method="exact")
+        result = scipy.stats.mannwhitneyu(x, y, alternative=alternative, method="exact")
         return TestResult(float(result.statistic), float(result.pvalue),
                           "Mann-Whitney U, exact")
     splits = math.comb(x.size + y.size, x.size)
     if splits <= MAX_EXACT_SPLITS:
-        method = sps.PermutationMethod(n_resamples=np.inf)
+        method = scipy.stats.PermutationMethod(n_resamples=np.inf)
         name = "Mann-Whitney U, exact permutation (ties)"
     else:
-        method = sps.PermutationMethod(n_resamples=PERMUTATION_RESAMPLES,
+        method = scipy.stats.PermutationMethod(n_resamples=PERMUTATION_RESAMPLES,
                                        rng=keyed_rng("mann-whitney", str(x.size), str(y.size)))
         name = f"Mann-Whitney U, permutation ({PERMUTATION_RESAMPLES} resamples, ties)"
-    result = sps.mannwhitneyu(x, y, alternative=alternative, method=method)
+    result = scipy.stats.mannwhitneyu(x, y, alternative=alternative, method=method)
     return TestResult(float(result.statistic), float(result.pvalue), name)
 
 
@@ -124,7 +124,7 @@ def sign_test(x: Sequence[float] | Array, constant: float,
     above, below = int(np.sum(x > constant)), int(np.sum(x < constant))
     if above + below == 0:
         return TestResult(0.0, 1.0, "sign test, exact (every value equals the constant)")
-    result = sps.binomtest(above, above + below, 0.5, alternative=alternative)
+    result = scipy.stats.binomtest(above, above + below, 0.5, alternative=alternative)
     return TestResult(float(above), float(result.pvalue), "sign test, exact")
 
 
@@ -137,7 +137,7 @@ def signed_rank(differences: Sequence[float] | Array,
         return TestResult(0.0, 1.0, "Wilcoxon signed-rank, exact (every difference is zero)")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # exact with ties in |d| warns; the p is still exact
-        result = sps.wilcoxon(d, alternative=alternative, method="exact")
+        result = scipy.stats.wilcoxon(d, alternative=alternative, method="exact")
     return TestResult(float(result.statistic), float(result.pvalue),
                       "Wilcoxon signed-rank, exact")
 
@@ -180,7 +180,7 @@ def bootstrap_ci(samples: Sequence[Array], statistic: Callable[..., Array], *, p
     """Percentile-bootstrap interval (samples resampled independently unless ``paired``)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # degenerate (constant) resamples warn; the CI is exact
-        result = sps.bootstrap(tuple(samples), statistic, n_resamples=BOOTSTRAP_RESAMPLES,
+        result = scipy.stats.bootstrap(tuple(samples), statistic, n_resamples=BOOTSTRAP_RESAMPLES,
                                paired=paired, vectorized=True, method="percentile",
                                confidence_level=level, rng=rng)
     ci = result.confidence_interval
@@ -212,7 +212,7 @@ def smallest_detectable_delta(n1: int, n2: int, level: float) -> float | None:
     total = n1 * n2
     for u in range(math.ceil(total / 2), total + 1):
         x, y = _samples_with_u(u, n1, n2)
-        if sps.mannwhitneyu(x, y, method="exact").pvalue <= level:
+        if scipy.stats.mannwhitneyu(x, y, method="exact").pvalue <= level:
             return 2.0 * u / total - 1.0
     return None
 
@@ -220,13 +220,13 @@ def smallest_detectable_delta(n1: int, n2: int, level: float) -> float | None:
 def smallest_detectable_sign(n: int, level: float) -> int | None:
     """Fewest of n values on one side of the constant for a two-sided sign-test p <= level."""
     for k in range(math.ceil(n / 2), n + 1):
-        if sps.binomtest(k, n, 0.5).pvalue <= level:
+        if scipy.stats.binomtest(k, n, 0.5).pvalue <= level:
             return k
     return None
 
 
 def _friedman_statistic(*samples: Array, axis: int = -1) -> Array:
-    return np.asarray(sps.friedmanchisquare(*samples, axis=axis).statistic)
+    return np.asarray(scipy.stats.friedmanchisquare(*samples, axis=axis).statistic)
 
 
 def friedman(groups: Sequence[Sequence[float] | Array], *key: str) -> TestResult:
@@ -241,7 +241,7 @@ def friedman(groups: Sequence[Sequence[float] | Array], *key: str) -> TestResult
         return TestResult(0.0, 1.0, "Friedman, blocked by seed (every block constant)")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # blocks that are constant make the statistic nan
-        result = sps.permutation_test(tuple(samples), _friedman_statistic,
+        result = scipy.stats.permutation_test(tuple(samples), _friedman_statistic,
                                       permutation_type="samples", vectorized=True,
                                       n_resamples=PERMUTATION_RESAMPLES // 10,
                                       alternative="greater", rng=keyed_rng("friedman", *key))

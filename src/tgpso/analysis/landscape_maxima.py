@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
+import scipy  # scipy.ndimage loads on first use, not when the CLI starts
 
 __all__ = ["Maximum", "local_maxima"]
 
@@ -58,18 +58,18 @@ def local_maxima(values: np.ndarray, failed: np.ndarray | None = None) -> list[M
     footprint = np.ones((3,) * grid.ndim, dtype=bool)
     # mode="nearest" repeats edge values, which are the edge point's own neighbours: the
     # filter is the maximum over the neighbourhood clipped at the edges
-    top = (grid >= ndimage.maximum_filter(grid, footprint=footprint, mode="nearest"))
+    top = (grid >= scipy.ndimage.maximum_filter(grid, footprint=footprint, mode="nearest"))
     top &= np.isfinite(grid)
-    labels, _ = ndimage.label(top, structure=footprint)
+    labels, _ = scipy.ndimage.label(top, structure=footprint)
     best = float(grid.max())
     found: list[tuple[float, int, Maximum]] = []
-    for number, box in enumerate(ndimage.find_objects(labels), start=1):
+    for number, box in enumerate(scipy.ndimage.find_objects(labels), start=1):
         if box is None:
             continue
         near = _expanded(box, grid.shape)
         plateau = labels[near] == number
         value = float(grid[near][plateau][0])
-        ring = ndimage.binary_dilation(plateau, structure=footprint) & ~plateau
+        ring = scipy.ndimage.binary_dilation(plateau, structure=footprint) & ~plateau
         if np.any(grid[near][ring] >= value):  # an equal neighbour below a higher one: a shelf
             continue
         if failed is not None and np.all(np.asarray(failed)[near][plateau]) and value < best:

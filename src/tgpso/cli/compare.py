@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tgpso.analysis import write_comparison
 from tgpso.cli.common import (
     UsageError,
     add_executor_options,
@@ -51,6 +50,8 @@ def run(args: argparse.Namespace) -> int:
     with overall_bar(config.total_evaluations, "compare", args.quiet) as bar:
         run_comparison(config, args.out, executor=args.executor, workers=args.workers,
                        address=args.address, resume=args.resume, progress=bar.report)
+    from tgpso.analysis import write_comparison  # scipy.stats: only when reporting
+
     written = write_comparison(args.out, figures=not args.no_figures)
     print(f"wrote {written['table3']}, {written['table2']}, {written['stats']}, "
           f"{written['report']}")

@@ -18,7 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import Bounds, minimize
+import scipy  # scipy.optimize loads on first use, not when the CLI starts
 
 from tgpso.analysis.landscape_maxima import Maximum
 from tgpso.gait.params import BOUNDS
@@ -120,9 +120,11 @@ def polish_from(start: int, index: Index, axes: Sequence[np.ndarray], rewards: n
         return -reward
 
     try:
-        result = minimize(objective, simplex[0], method="Nelder-Mead", bounds=Bounds(low, high),
-                          options={"initial_simplex": simplex, "xatol": XATOL, "fatol": FATOL,
-                                   "maxfev": _MAX_STEPS, "maxiter": _MAX_STEPS})
+        result = scipy.optimize.minimize(objective, simplex[0], method="Nelder-Mead",
+                                         bounds=scipy.optimize.Bounds(low, high),
+                                         options={"initial_simplex": simplex, "xatol": XATOL,
+                                                  "fatol": FATOL, "maxfev": _MAX_STEPS,
+                                                  "maxiter": _MAX_STEPS})
         stop = str(result.message)
     except _Spent:
         stop = f"budget of {budget} evaluations spent"

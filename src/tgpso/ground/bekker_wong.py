@@ -23,7 +23,7 @@ from typing import ClassVar
 import numpy as np
 
 from tgpso.ground.base import check_terrain_class
-from tgpso.ground.soil_law import STATE_NAMES, STATE_WIDTH
+from tgpso.ground.soil_state import STATE_NAMES, STATE_WIDTH
 
 __all__ = ["BEKKER_WONG", "REFERENCE_PAD_RADIUS_M", "REFERENCE_PRESSURE_PA", "BekkerWong",
            "default_unloading_pa_per_m"]

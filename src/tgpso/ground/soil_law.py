@@ -34,6 +34,25 @@ import math
 import numpy as np
 from numba import njit
 
+from tgpso.ground.soil_state import (
+    CONTACT,
+    FB,
+    FN,
+    FP_DEPTH,
+    FP_X,
+    FP_Y,
+    FT,
+    J_X,
+    J_Y,
+    PARAM_NAMES,
+    PREV_X,
+    PREV_Y,
+    READY,
+    SINK,
+    STATE_NAMES,
+    STATE_WIDTH,
+)
+
 __all__ = [
     "PARAM_NAMES",
     "STATE_NAMES",
@@ -42,16 +61,6 @@ __all__ = [
     "soil_step",
 ]
 
-PARAM_NAMES = ("n", "kc", "kphi", "cohesion_pa", "tan_phi", "shear_modulus_m", "density",
-               "unloading_pa_per_m", "n_phi")
-"""Layout of the parameter row ``soil_step`` reads."""
-STATE_NAMES = ("ready", "prev_x", "prev_y", "footprint_x", "footprint_y", "footprint_depth",
-               "shear_x", "shear_y", "in_contact", "normal_force_n", "sinkage_m",
-               "shear_force_n", "bulldozing_force_n")
-"""Per-foot state, carried from step to step (and recorded): see ``soil_step``."""
-STATE_WIDTH = len(STATE_NAMES)
-(READY, PREV_X, PREV_Y, FP_X, FP_Y, FP_DEPTH, J_X, J_Y, CONTACT, FN, SINK, FT,
- FB) = range(STATE_WIDTH)
 _GRAVITY = 9.81
 _BULLDOZE_V0 = 0.01
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from tgpso.ground.soil_law import FN, FP_DEPTH, FP_X, FP_Y, STATE_WIDTH
+from tgpso.ground.soil_state import FN, FP_DEPTH, FP_X, FP_Y, STATE_WIDTH
 from tgpso.robot import DEFAULT_ROBOT, N_LEGS
 
 __all__ = ["Overlays", "add_foot_forces", "add_footprints", "footprints_at"]

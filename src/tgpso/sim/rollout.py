@@ -20,7 +20,7 @@ import numpy as np
 from mujoco import rollout
 
 from tgpso.model.scene import Scene
-from tgpso.sim.soil_engine import new_data
+from tgpso.sim.mjdata import new_data
 
 __all__ = [
     "STATE_SPEC",

@@ -13,15 +13,16 @@ The soil state lives in the MuJoCo state: the activations of force-free "state a
 So ``mujoco.rollout`` starts each rollout from the state it is given, returns the soil state
 with every step's state (recording), and a closed-loop run continues it exactly.
 
-Only registered MjData get soil forces: make them with ``new_data(scene)`` (the simulator,
-the settling and the bevameter do).  Models and data unregister when they are freed.
+Only registered MjData get soil forces: make them with ``tgpso.sim.mjdata.new_data(scene)``
+(the simulator, the settling and the bevameter do).  Models and data unregister when they
+are freed.
 """
 
 from __future__ import annotations
 
 import threading
 import weakref
-from typing import Any, Protocol
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -29,10 +30,10 @@ from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
 
 from tgpso.ground.bekker_wong import BekkerWong
-from tgpso.ground.patches import GroundLayout
 from tgpso.ground.soil_law import STATE_WIDTH, soil_step
+from tgpso.sim.mjdata import SoilScene, has_soil
 
-__all__ = ["MAX_DATA", "MAX_MODELS", "SoilScene", "has_soil", "new_data", "register_data"]
+__all__ = ["MAX_DATA", "MAX_MODELS", "register_data"]
 
 MAX_MODELS = 64
 MAX_DATA = 512
@@ -139,26 +140,6 @@ def _install() -> None:
         _INSTALLED.append(passive)  # keep the compiled function alive
 
 
-class SoilScene(Protocol):
-    """What the engine reads of a scene (``model.scene.Scene``, ``model.bevameter``)."""
-
-    @property
-    def model(self) -> mujoco.MjModel: ...
-
-    @property
-    def layout(self) -> GroundLayout: ...
-
-    @property
-    def pads(self) -> tuple[tuple[str, float, float], ...]: ...
-
-    @property
-    def soil_act_offset(self) -> int: ...
-
-
-def has_soil(scene: SoilScene) -> bool:
-    return any(not g.uses_rigid_contact for g in scene.layout.grounds())
-
-
 def _config(scene: SoilScene) -> np.ndarray:
     m = scene.model
     pads = [[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name), radius, sole]
@@ -215,10 +196,3 @@ def register_data(scene: SoilScene, data: mujoco.MjData) -> None:
         _DATAS[int(free[0])] = (data._address, row, data.xpos.ctypes.data,
                                 data.xfrc_applied.ctypes.data, data.act.ctypes.data)
     weakref.finalize(data, _forget_data, data._address)
-
-
-def new_data(scene: SoilScene) -> mujoco.MjData:
-    """A fresh MjData of the scene, with soil forces if the scene has soil."""
-    data = mujoco.MjData(scene.model)
-    register_data(scene, data)
-    return data

@@ -22,10 +22,10 @@ import mujoco
 
 from tgpso.ground.base import GroundModel
 from tgpso.ground.bekker_wong import REFERENCE_PAD_RADIUS_M, BekkerWong
-from tgpso.ground.soil_law import STATE_NAMES
+from tgpso.ground.soil_state import STATE_NAMES
 from tgpso.model.bevameter import PLATE_MASS_KG, BevameterScene, build_bevameter
 from tgpso.robot import GRAVITY_MPS2
-from tgpso.sim.soil_engine import new_data
+from tgpso.sim.mjdata import new_data
 
 __all__ = ["BevameterResult", "BevameterSettings", "run_bevameter"]
 
