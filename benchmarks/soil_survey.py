@@ -127,8 +127,9 @@ def main() -> None:
     args = p.parse_args()
     settings = EvaluatorSettings(thresholds=SOIL_THRESHOLDS)
     lines = ["# Soil survey", "", "Made by `python benchmarks/soil_survey.py --gaits "
-             f"{args.gaits} --seed {args.seed}` (MuJoCo, dt 1 ms, soil presets v1, reward "
-             "constants v1, soil thresholds).", "",
+             f"{args.gaits} --seed {args.seed}` (MuJoCo, dt 1 ms, evaluation protocol "
+             f"{settings.protocol.version}, soil presets v1, reward constants v1, soil "
+             "thresholds).", "",
              "## The fixed gait (0.18 m, 0.07 m, 1 Hz) on every preset", "",
              *fixed_gait_table(settings), "", "## Classification and reward spans", "",
              *survey(args.gaits, args.seed, settings), ""]
