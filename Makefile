@@ -27,15 +27,18 @@ bench-render: $(BIN)/tgpso
 	$(BIN)/python benchmarks/bench_render.py
 
 # The README's gallery (docs/gallery/*.gif, each well under 1 MB): the fixed gait and TGPSO's
-# optimum on rock (from the committed quick results) and on dry sand (a small TGPSO run).
+# optimum on rock (from the committed quick results) and on dry sand (a small TGPSO run, soil
+# thresholds as in the soil study, so the caption's detected class is sand).
 GALLERY_OPTS := --size 320x180 --fps 12 --seconds 4 --antialias 4
 gallery: $(BIN)/tgpso
 	$(BIN)/tgpso render --terrain rock --out docs/gallery/fixed-rock.gif $(GALLERY_OPTS)
 	$(BIN)/tgpso render --compare docs/results/quick --terrain rock --method tgpso \
 	  --out docs/gallery/tgpso-rock.gif $(GALLERY_OPTS)
-	$(BIN)/tgpso render --terrain dry-sand --out docs/gallery/fixed-dry-sand.gif $(GALLERY_OPTS)
-	$(BIN)/tgpso optimize --terrain dry-sand --algorithm tgpso --particles 10 --iterations 6 \
-	  --seed 0 --workers 1 --out out/gallery/dry-sand --resume --quiet
+	$(BIN)/tgpso render --terrain dry-sand --thresholds soil \
+	  --out docs/gallery/fixed-dry-sand.gif $(GALLERY_OPTS)
+	$(BIN)/tgpso optimize --terrain dry-sand --thresholds soil --algorithm tgpso \
+	  --particles 10 --iterations 6 --seed 0 --workers 1 --out out/gallery/dry-sand \
+	  --resume --quiet
 	$(BIN)/tgpso render --run out/gallery/dry-sand --out docs/gallery/tgpso-dry-sand.gif \
 	  $(GALLERY_OPTS)
 	$(BIN)/tgpso course --course rock:2,dry-sand:2,wet-loam:2 --video docs/gallery/course.gif \

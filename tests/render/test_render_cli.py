@@ -40,6 +40,8 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     (["--compare", "/nonexistent"], "compare.json"),
     (["--run", "a", "--compare", "b"], "not allowed with"),
     (["--method", "tgpso"], "--method goes with --compare"),
+    (["--compare", str(QUICK), "--dt", "0.0005"], "simulation options go with --terrain"),
+    (["--thresholds", "nowhere.json"], "nowhere.json"),
     (["--compare", str(QUICK), "--method", "magic"], "no method 'magic'"),
 ])
 def test_bad_arguments_exit_2_with_one_line(capsys: pytest.CaptureFixture[str],
@@ -150,17 +152,20 @@ def test_the_command_renders_without_a_display(tmp_path: Path) -> None:
     assert out.stat().st_size > 1000
 
 
-def test_settings_note_names_what_differs() -> None:
+def test_a_folder_is_walked_with_the_settings_it_recorded() -> None:
     import dataclasses
 
-    from tgpso.render.sources import _settings_note
+    from tgpso.render.sources import _recorded_settings
     from tgpso.tasks import EvaluatorSettings
+    from tgpso.terrain.thresholds import SOIL_THRESHOLDS
 
-    today = json.loads(json.dumps(dataclasses.asdict(EvaluatorSettings())))
-    assert _settings_note(today) == ""
-    today["protocol"]["walk_s"] = 8.0
-    today["renamed_since"] = 1
-    assert "(protocol.walk_s)" in _settings_note(today)
+    soil = EvaluatorSettings(thresholds=SOIL_THRESHOLDS)
+    recorded = json.loads(json.dumps(dataclasses.asdict(soil)))
+    assert _recorded_settings(recorded) == (soil, "")
+    assert _recorded_settings(None) == (EvaluatorSettings(), "")
+    recorded["renamed_since"] = 1
+    settings, note = _recorded_settings(recorded)
+    assert settings == EvaluatorSettings() and "renamed_since" in note
 
 
 def test_a_course_video_is_rendered(gl: str, tmp_path: Path,

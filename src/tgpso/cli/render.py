@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from tgpso.cli.common import UsageError, parse_floats
+from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_floats
 from tgpso.render.settings import CAMERAS, RenderSettings, output_format, parse_size
 
 __all__ = ["prepare_gl", "register", "run"]
@@ -65,6 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="rendering processes (default 1; software GL already uses the cores)")
     p.add_argument("--no-caption", action="store_true", help="no text on the frames")
     p.add_argument("--no-forces", action="store_true", help="no foot-force arrows")
+    add_sim_options(p)  # for --terrain; a --run or --compare folder walks with its own
     p.set_defaults(handler=run)
 
 
@@ -88,6 +89,10 @@ def _sources(args: argparse.Namespace) -> list[Any]:
 
     if args.gait and (args.run or args.compare):
         raise UsageError("--gait goes with --terrain alone, not with --run or --compare")
+    settings = evaluator_settings(args)
+    if (args.run or args.compare) and settings != type(settings)():
+        raise UsageError("simulation options go with --terrain alone: a --run or --compare "
+                         "folder is walked with the settings it recorded")
     if args.method and not args.compare:
         raise UsageError("--method goes with --compare")
     if args.compare:
@@ -109,7 +114,7 @@ def _sources(args: argparse.Namespace) -> list[Any]:
     gait = (GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f")) if args.gait
             else FIXED_GAIT)
     label = "fixed gait" if gait == FIXED_GAIT else "gait"
-    return [GaitSource(label, override, gait)]
+    return [GaitSource(label, override, gait, settings=settings)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -137,7 +142,8 @@ def _render(args: argparse.Namespace, settings: RenderSettings, sources: list[An
     from tgpso.render.video import Clip, write_tiled_video
     from tgpso.render.walk import record_walks, walk_captions
 
-    walks = record_walks(sources[0].terrain, [s.gait for s in sources], args.seconds)
+    walks = record_walks(sources[0].terrain, [s.gait for s in sources], args.seconds,
+                         sources[0].settings)  # one folder's sources share its settings
     clips = [Clip(w.model, w.qpos, walk_captions(w, s.label), w.overlays, w.dt_s)
              for w, s in zip(walks, sources, strict=True)]
     seconds = min(args.seconds, *(c.duration_s() for c in clips))  # a walk may diverge early

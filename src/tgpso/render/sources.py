@@ -4,15 +4,15 @@ compact ``data/`` of a committed results folder).
 
 A run's terrain is found by its preset name and checked against the parameters the run
 recorded; a user terrain (not a preset) must be given again (``terrain=``).  The walk is
-rendered with the default evaluator settings: a run made with others is reported in
-``GaitSource.note`` (its scores may then differ slightly from the run's).
+rendered with the evaluator settings the folder recorded (thresholds, time step, protocol, ...),
+so its caption's class and scores are the run's; settings that cannot be read back (a folder
+older than a renamed setting) fall back to today's defaults, reported in ``GaitSource.note``.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +40,8 @@ class GaitSource:
     algorithm: str = ""
     """The method that found it ("fixed" for the fixed gait; "" when not from a results
     folder)."""
+    settings: EvaluatorSettings = field(default_factory=EvaluatorSettings)
+    """The evaluator settings to walk and score it with (a results folder's own)."""
 
 
 def _read_json(path: Path) -> dict[str, Any]:
@@ -79,22 +81,15 @@ def _terrain(name: str, recorded: dict[str, Any] | None, override: GroundModel |
     return ground
 
 
-def _differences(recorded: Any, today: Any, path: str) -> list[str]:
-    """Settings paths whose recorded value differs from today's (keys one side lacks, e.g.
-    renamed or added since, are not counted)."""
-    if isinstance(recorded, dict) and isinstance(today, dict):
-        return [d for k in recorded if k in today
-                for d in _differences(recorded[k], today[k], f"{path}{k}.")]
-    return [] if recorded == today else [path.rstrip(".")]
-
-
-def _settings_note(recorded: object) -> str:
-    default = json.loads(json.dumps(dataclasses.asdict(EvaluatorSettings())))
-    keys = _differences(recorded, default, "") if isinstance(recorded, dict) else []
-    if not keys:
-        return ""
-    return ("the run used other evaluator settings (" + ", ".join(keys) + "); rendered "
-            "with the defaults")
+def _recorded_settings(recorded: object) -> tuple[EvaluatorSettings, str]:
+    """The settings a folder recorded, and a note when they cannot be read back (defaults)."""
+    if recorded is None:
+        return EvaluatorSettings(), ""
+    try:
+        return EvaluatorSettings.from_dict(recorded), ""
+    except ValueError as exc:
+        return EvaluatorSettings(), (f"its evaluator settings cannot be read back ({exc}); "
+                                     "rendered with today's defaults")
 
 
 def run_source(run_dir: str | Path, terrain: GroundModel | None = None) -> GaitSource:
@@ -114,9 +109,10 @@ def run_source(run_dir: str | Path, terrain: GroundModel | None = None) -> GaitS
     ground = _terrain(name, recorded, terrain, str(root / "config.json"))
     label = f"{result.get('algorithm', '?')} seed {result.get('seed', '?')} best"
     reward = best.get("reward")
+    settings, note = _recorded_settings(inner.get("evaluator"))
     return GaitSource(label, ground, _gait(best, str(root / "result.json")),
                       float(reward) if isinstance(reward, (int, float)) else None,
-                      _settings_note(inner.get("evaluator")), str(result.get("algorithm", "")))
+                      note, str(result.get("algorithm", "")), settings)
 
 
 def compare_sources(compare_dir: str | Path, terrain_name: str | None = None,
@@ -139,14 +135,15 @@ def compare_sources(compare_dir: str | Path, terrain_name: str | None = None,
         recorded = params[comparison.terrains.index(name)]
     ground = _terrain(name, recorded if isinstance(recorded, dict) else None, terrain,
                       str(root / "compare.json"))
-    note = _settings_note(comparison.meta.get("evaluator"))
+    settings, note = _recorded_settings(comparison.meta.get("evaluator"))
     sources = []
     if "fixed" not in comparison.algorithms:
-        sources.append(GaitSource("fixed gait", ground, FIXED_GAIT, None, note, "fixed"))
+        sources.append(GaitSource("fixed gait", ground, FIXED_GAIT, None, note, "fixed",
+                                  settings))
     for algorithm in comparison.algorithms:
         runs = comparison.group(name, algorithm)
         best = max(runs, key=lambda r: (r.best_reward, -r.seed))
         label = "fixed gait" if algorithm == "fixed" else f"{algorithm} best (seed {best.seed})"
         sources.append(GaitSource(label, ground, _gait(dict(best.best), str(best.path)),
-                                  best.best_reward, note, algorithm))
+                                  best.best_reward, note, algorithm, settings))
     return sources

@@ -37,6 +37,7 @@ from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.signals import Signals
 from tgpso.tasks.protocol import Protocol
 from tgpso.tasks.records import evaluation_record
+from tgpso.tasks.settings_record import dataclass_from_record
 from tgpso.terrain.classify import Thresholds, classify
 from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS
 from tgpso.terrain.weights import weights_for
@@ -66,6 +67,12 @@ class EvaluatorSettings:
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, record: object, where: str = "evaluator") -> EvaluatorSettings:
+        """The settings a ``to_dict`` record (e.g. a results file's ``evaluator``) describes;
+        ValueError naming the key for one it cannot rebuild."""
+        return dataclass_from_record(cls, record, where)
 
 
 @dataclass(frozen=True)
