@@ -19,6 +19,7 @@ from tgpso.experiments.config import RunConfig, evaluations_per_iteration
 from tgpso.experiments.executors import Executor, make_executor
 from tgpso.experiments.progress import GridTally, Progress, ProgressFn
 from tgpso.experiments.records import json_text, read_json, write_json
+from tgpso.experiments.reuse import ReusingExecutor, known_records
 from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
@@ -150,7 +151,8 @@ def _run_all(runs: Sequence[RunConfig], root: Path, pool: Executor, tally: GridT
 
     Runs at once keep the workers busy while a sequential method (one evaluation per step)
     evaluates or an optimizer thinks in this process.  Each run depends only on its own
-    evaluations: the same bits as one at a time.  Ctrl-C stops each run after its next
+    evaluations: the same bits as one at a time.  A gait a finished run of the same seed has
+    evaluated is not simulated again (``reuse``).  Ctrl-C stops each run after its next
     checkpoint."""
     stop = threading.Event()
 
@@ -158,8 +160,14 @@ def _run_all(runs: Sequence[RunConfig], root: Path, pool: Executor, tally: GridT
         if stop.is_set():
             raise KeyboardInterrupt
         label = run_label(run)
-        result = run_optimization(run, _run_dir(root, run), pool, resume=True,
-                                  progress=_stoppable(tally.run_hook(label), stop),
+        # finished runs of the same seed may have evaluated this run's gaits already
+        # (TGPSO for its no-reseed ablation, until the first re-seed): reuse, same bits
+        siblings = [_run_dir(root, r) for r in runs
+                    if r.seed == run.seed and r.algorithm != run.algorithm]
+        known = known_records(d / "evaluations.csv" for d in siblings
+                              if (d / "result.json").is_file())
+        result = run_optimization(run, _run_dir(root, run), ReusingExecutor(pool, known),
+                                  resume=True, progress=_stoppable(tally.run_hook(label), stop),
                                   label=label)
         tally.set(label, run.effective_budget, float(result["best"]["reward"]))
         return result

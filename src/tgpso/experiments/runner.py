@@ -172,6 +172,7 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
     write_json(paths.result, result)
     write_json(paths.timing, {"wall_s": time.perf_counter() - start,
                               "evaluations_this_session": evaluations - start_evals,
+                              "evaluations_reused": int(getattr(executor, "reused", 0)),
                               "workers": executor.workers})
     return result
 
