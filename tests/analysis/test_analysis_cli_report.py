@@ -45,3 +45,17 @@ def test_folder_without_data_exits_2(make_compare: Callable[..., Path],
     assert main(["report", str(root)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "holds no per-run data" in err
+
+
+def test_an_unfinished_comparison_says_so(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """No data/ yet (it is written when every run has finished): one line that says how far
+    the comparison got and how to finish it."""
+    (tmp_path / "compare.json").write_text(
+        '{"terrains": ["rock"], "algorithms": ["pso"], "seeds": [0, 1]}')
+    for seed in (0, 1):
+        (tmp_path / "runs" / "rock" / "pso" / f"seed{seed}").mkdir(parents=True)
+    (tmp_path / "runs" / "rock" / "pso" / "seed0" / "result.json").write_text("{}")
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "1 of 2 runs finished" in err and "--resume" in err

@@ -22,9 +22,28 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.analysis import write_report
     from tgpso.optim import MissingDependencyError
 
+    _refuse_unfinished(args.results)
     try:
         written = write_report(args.results, args.out)
     except MissingDependencyError as exc:
         raise UsageError(str(exc)) from None
     print(f"report: {written['report']}")
     return 0
+
+
+def _refuse_unfinished(root: Path) -> None:
+    """A comparison whose runs are not all finished has no data/ yet: say how far it got."""
+    import json
+
+    if (root / "data").is_dir() or not (root / "runs").is_dir():
+        return
+    try:
+        meta = json.loads((root / "compare.json").read_text(encoding="utf-8"))
+        total = len(meta["terrains"]) * len(meta["algorithms"]) * len(meta["seeds"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return  # not a comparison we can count: the data loader's own error follows
+    done = sum(1 for _ in (root / "runs").glob("*/*/seed*/result.json"))
+    if done < total:
+        raise UsageError(f"{root} is a comparison still running or interrupted ({done} of "
+                         f"{total} runs finished; its data/ is written when all are): finish "
+                         "it with the command that started it and --resume")
