@@ -128,5 +128,6 @@ def test_bench_prints_the_figures(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "bench", "--gaits", "2", "--repeats", "1", "--json")
     figures = json.loads(out)
     assert code == 0
-    for key in ("raw_steps_per_s", "eval_steps_per_s_1", "eval_steps_per_s_2", "batch2_wall_s"):
+    for key in ("raw_steps_per_s", "eval_steps_per_s_1", "eval_steps_per_s_2", "batch2_wall_s",
+                "raw_speedup_2_over_1"):
         assert figures[key] > 0

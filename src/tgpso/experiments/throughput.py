@@ -2,6 +2,9 @@
 
 - raw_steps_per_s: MuJoCo's own C rollout loop on the walking model (same controls and
   lengths as the evaluator, one thread, no Python in the loop): the ceiling for one thread.
+- raw_speedup_N_over_1: the same C rollouts from N threads at once (longest first, as the
+  evaluator takes them) against one: what the machine itself gives N threads, the ceiling
+  of the evaluator's speedup (two vCPUs that share a core, or a busy host, give less than N).
 - steps_per_rollout: mean physics steps per gait under the protocol (version 2: each gait
   walks its ramp-in plus whole measured cycles).
 - python_steps_per_s: a plain Python loop of mj_step with the controls set each step.
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 
 import mujoco
 import numpy as np
@@ -52,6 +56,13 @@ def run_benchmark(
         controls = [first.control(g)[0] for g in gaits]
         raw_s = _best_of(repeats, lambda: [first.sim.open_loop_one(c) for c in controls])
         py_s = _python_loop_s(first, controls[0])
+        longest_first = sorted(controls, key=lambda c: -len(c))
+        raw_n = {}
+        for n in threads:
+            if n > 1:
+                with ThreadPoolExecutor(max_workers=n) as pool:
+                    raw_n[n] = _best_of(repeats, lambda pool=pool: list(
+                        pool.map(first.sim.open_loop_one, longest_first)))
         out: dict[str, float | int | str] = {
             "terrain": terrain.name,
             "n_gaits": n_gaits,
@@ -80,6 +91,8 @@ def run_benchmark(
         out["raw_steps_per_s"])
     if len(threads) > 1:
         out[f"speedup_{top}_over_{threads[0]}"] = wall[threads[0]] / wall[top]
+    for n, seconds in raw_n.items():
+        out[f"raw_speedup_{n}_over_1"] = raw_s / seconds
     return out
 
 
