@@ -26,8 +26,8 @@ bench: $(BIN)/tgpso
 bench-render: $(BIN)/tgpso
 	$(BIN)/python benchmarks/bench_render.py
 
-# The README's gallery (docs/gallery/*.gif, each well under 1 MB): the fixed gait and TGPSO's
-# optimum on rock (from the committed quick results) and on dry sand (a small TGPSO run, soil
+# The README's gallery (docs/gallery/*.gif: the gaits well under 1 MB, the course 1.3 MB):
+# the fixed gait and TGPSO's optimum on rock (from the committed quick results) and on dry sand (a small TGPSO run, soil
 # thresholds as in the soil study, so the caption's detected class is sand).
 GALLERY_OPTS := --size 320x180 --fps 12 --seconds 4 --antialias 4
 gallery: $(BIN)/tgpso

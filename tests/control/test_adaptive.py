@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import csv
+import json
 import math
 from pathlib import Path
 
@@ -39,26 +39,28 @@ def test_a_table_needs_every_class() -> None:
     assert GaitTable.uniform(FIXED_GAIT, "fixed").is_uniform
 
 
-def test_the_table1_table_is_the_committed_reproduction() -> None:
-    with (ROOT / "docs/results/full/table3.csv").open() as fh:
-        rows = {r["terrain"]: r for r in csv.DictReader(fh) if r["algorithm"] == "tgpso"}
-    for cls, row in rows.items():
-        want = tuple(float(row[k]) for k in ("step_length_m", "step_height_m",
-                                             "step_frequency_hz"))
-        assert TABLE1_GAITS.gait_for(cls).as_tuple() == pytest.approx(want, rel=1e-9)
+@pytest.mark.parametrize(("table", "folder", "terrains"), [
+    (TABLE1_GAITS, "table1", ("rock", "sand", "clay")),
+    (SOIL_GAITS, "soil", ("rock", "dry-sand", "wet-loam"))])
+def test_the_built_in_tables_are_rebuilt_from_the_committed_runs(
+        table: GaitTable, folder: str, terrains: tuple[str, ...]) -> None:
+    rebuilt = gait_table_from_results(ROOT / "docs/results/course/gaits" / folder)
+    assert dict(rebuilt.gaits) == dict(table.gaits)
+    assert all(t in rebuilt.source for t in terrains)
+    for run in terrains:  # made under the protocol the studies use
+        config = json.loads((ROOT / "docs/results/course/gaits" / folder / run /
+                             "config.json").read_text())
+        assert config["config"]["evaluator"]["protocol"]["version"] == 2
 
 
-def test_the_soil_table_is_rebuilt_from_the_committed_runs() -> None:
-    table = gait_table_from_results(ROOT / "docs/results/course/gaits")
-    assert dict(table.gaits) == dict(SOIL_GAITS.gaits)
-    assert "dry-sand" in table.source and "wet-loam" in table.source
+def test_soil_gaits_lift_above_the_sinkage() -> None:
     # the soil gaits lift higher than the soil sinks (wet-loam ~ 8-10 cm): measured, needed
     assert SOIL_GAITS.gait_for("clay").step_height_m > 0.12
 
 
 def test_a_single_run_folder_lacks_classes(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="missing class"):
-        gait_table_from_results(ROOT / "docs/results/course/gaits/rock")
+        gait_table_from_results(ROOT / "docs/results/course/gaits/soil/rock")
     with pytest.raises(ValueError, match="no optimize results"):
         gait_table_from_results(tmp_path)
 
@@ -85,10 +87,9 @@ def test_robot_thresholds_sit_between_their_references() -> None:
 
 
 def test_a_comparison_folder_prefers_tgpso_and_the_best_seed(tmp_path: Path) -> None:
-    import json
     import shutil
 
-    src = ROOT / "docs/results/course/gaits"
+    src = ROOT / "docs/results/course/gaits/soil"
     for terrain in ("rock", "dry-sand", "wet-loam"):
         for algorithm, seed in (("tgpso", 0), ("tgpso", 1), ("pso", 0)):
             dst = tmp_path / "runs" / terrain / algorithm / f"seed{seed}"

@@ -3,12 +3,15 @@
 Built in (used when no table is given), both measured, never tuned to a course:
 
 - ``TABLE1_GAITS``: for the paper's Table 1 grounds (rock, sand, clay spring-dampers), the
-  TGPSO optima of the committed full reproduction (docs/results/full/table3.csv: the
-  median-seed best of 8 seeds x 20 particles x 30 iterations on each terrain).
-- ``SOIL_GAITS``: for deformable ground, the TGPSO optima (20 particles x 30 iterations,
-  seed 0, reward weights of the terrain's own class) on rock, dry-sand (class sand) and
-  wet-loam (class clay), committed with their run folders in docs/results/course/gaits/ (so
-  ``--gaits docs/results/course/gaits`` rebuilds this table from the files).
+  TGPSO optima (20 particles x 30 iterations, seed 0, reward weights of the terrain's own
+  class) on rock, sand and clay, committed with their run folders in
+  docs/results/course/gaits/table1/.
+- ``SOIL_GAITS``: for deformable ground, the same on rock, dry-sand (class sand) and wet-loam
+  (class clay), in docs/results/course/gaits/soil/.
+
+Both were made under evaluation protocol 2 (``tasks/protocol.py``);
+``--gaits docs/results/course/gaits/<table1|soil>`` rebuilds a table from its files (a test
+checks that they agree).
 
 From results (``gait_table_from_results``): an ``optimize`` run folder (result.json), a folder
 of such run folders, or a ``compare``/``reproduce`` folder (runs/<terrain>/<algorithm>/seed*/);
@@ -76,21 +79,25 @@ class GaitTable:
 
 
 TABLE1_GAITS = GaitTable({
-    "rock": GaitParams(0.3, 0.02021262592, 1.683580592),
-    "sand": GaitParams(0.2985375859, 0.01636691652, 1.717864715),
-    "clay": GaitParams(0.2605788509, 0.02491082278, 1.946791411),
-}, "built-in Table 1 table: TGPSO optima of the full reproduction "
-   "(docs/results/full/table3.csv, median seed of 8, 20 x 30)")
-"""For the paper's Table 1 grounds."""
+    "rock": GaitParams(0.2957448898812962, 0.018880464184510087, 1.7265168149877506),
+    "sand": GaitParams(0.2871923172478594, 0.015729636157326338, 1.7886459789010063),
+    "clay": GaitParams(0.2959243393778455, 0.014743797812910098, 1.7363568844807307),
+}, "built-in Table 1 table: TGPSO optima (20 x 30, seed 0, weights of the terrain's class) on "
+   "rock, sand and clay (docs/results/course/gaits/table1)")
+"""For the paper's Table 1 grounds: one ridge of long, low, fast steps, rewards 0.873 / 0.943 /
+0.939 against the reference optima of docs/results/quick/landscape 0.874 / 0.943 / 0.941 (on
+sand this run is 0.0003 above its reference: the reference is a local polish, not a bound)."""
 
 SOIL_GAITS = GaitTable({
-    "rock": GaitParams(0.3, 0.02021262591629555, 1.683580591746311),
-    "sand": GaitParams(0.3, 0.1313798202482538, 1.0262217379761287),
-    "clay": GaitParams(0.3, 0.15142289709957324, 2.0),
+    "rock": GaitParams(0.2957448898812962, 0.018880464184510087, 1.7265168149877506),
+    "sand": GaitParams(0.3, 0.13240453228885915, 1.0267055894230173),
+    "clay": GaitParams(0.3, 0.15583606056600588, 2.0),
 }, "built-in soil table: TGPSO optima (20 x 30, seed 0, weights of the terrain's class) on "
-   "rock, dry-sand and wet-loam (docs/results/course/gaits)")
-"""For deformable ground.  Measured: on dry-sand the best gait lifts 13 cm (sinkage 2.1 cm) at
-0.27 m/s, COT 0.96; on wet-loam (8.4 cm sinkage) it lifts 15 cm at 0.34 m/s, COT 4.2."""
+   "rock, dry-sand and wet-loam (docs/results/course/gaits/soil)")
+"""For deformable ground.  Measured: on dry-sand the gait lifts 13 cm (sinkage 2.2 cm) at
+0.27 m/s, COT 0.98 (reward 0.599; the other dry-sand optimum, H 0.08 m at 2 Hz, reward 0.644,
+was found by PSO and GWO in the soil study, docs/results/soil/full); on wet-loam (8.6 cm
+sinkage) it lifts 16 cm at 0.35 m/s, COT 4.2."""
 
 
 def gait_table_from_toml(path: str | Path) -> GaitTable:

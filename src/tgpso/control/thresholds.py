@@ -17,6 +17,9 @@ setting, like the paper's thresholds; never from where the robot is):
   sand, clay with the built-in Table 1 gaits);
 - ``ROBOT_SOIL_THRESHOLDS`` for courses with deformable soil (references rock, dry-sand,
   wet-loam with the built-in soil gaits).
+
+Set v2 is calibrated with the gait tables made under evaluation protocol 2 (v1 used the
+protocol 1 tables; the references moved by at most 18 %, the thresholds by at most 14 %).
 """
 
 from __future__ import annotations
@@ -30,22 +33,22 @@ __all__ = ["ROBOT_SOIL_REFERENCE_M", "ROBOT_SOIL_THRESHOLDS", "ROBOT_TABLE1_REFE
            "ROBOT_TABLE1_THRESHOLDS", "robot_thresholds"]
 
 ROBOT_TABLE1_REFERENCE_M = MappingProxyType(
-    {"rock": 1.5879e-05, "sand": 3.9726e-05, "clay": 2.5059e-04})
+    {"rock": 1.7483e-05, "sand": 4.6885e-05, "clay": 2.3382e-04})
 """Mean classified estimate (m) on rock, sand, clay (MuJoCo 4.0.1, dt 1 ms, presets v1)."""
 ROBOT_SOIL_REFERENCE_M = MappingProxyType(
-    {"rock": 1.5879e-05, "sand": 2.5052e-02, "clay": 9.6289e-02})
+    {"rock": 1.7483e-05, "sand": 2.4927e-02, "clay": 9.7775e-02})
 """Mean classified estimate (m) on rock, dry-sand, wet-loam (same conditions)."""
 
 ROBOT_TABLE1_THRESHOLDS: Thresholds = thresholds_from_reference(
     ROBOT_TABLE1_REFERENCE_M,
-    source="robot estimate, Table 1 set v1: rock 0.0159 mm, sand 0.0397 mm, clay 0.2506 mm "
+    source="robot estimate, Table 1 set v2: rock 0.0175 mm, sand 0.0469 mm, clay 0.2338 mm "
            "with the built-in Table 1 gaits")
-"""0.0251 mm (rock/sand), 0.0998 mm (sand/clay)."""
+"""0.0286 mm (rock/sand), 0.1047 mm (sand/clay)."""
 ROBOT_SOIL_THRESHOLDS: Thresholds = thresholds_from_reference(
     ROBOT_SOIL_REFERENCE_M,
-    source="robot estimate, soil set v1: rock 0.0159 mm, dry-sand 25.05 mm, wet-loam 96.29 mm "
+    source="robot estimate, soil set v2: rock 0.0175 mm, dry-sand 24.93 mm, wet-loam 97.78 mm "
            "with the built-in soil gaits")
-"""0.631 mm (rock/sand), 49.1 mm (sand/clay)."""
+"""0.660 mm (rock/sand), 49.4 mm (sand/clay)."""
 
 
 def robot_thresholds(has_soil: bool) -> Thresholds:
