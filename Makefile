@@ -27,8 +27,9 @@ bench-render: $(BIN)/tgpso
 	$(BIN)/python benchmarks/bench_render.py
 
 # The README's gallery (docs/gallery/*.gif: the gaits well under 1 MB, the course 1.3 MB):
-# the fixed gait and TGPSO's optimum on rock (from the committed quick results) and on dry sand (a small TGPSO run, soil
-# thresholds as in the soil study, so the caption's detected class is sand).
+# the fixed gait and TGPSO's optimum on rock (from the committed quick results) and on dry
+# sand (a small TGPSO run, soil thresholds as in the soil study, so the caption's detected
+# class is sand).
 GALLERY_OPTS := --size 320x180 --fps 12 --seconds 4 --antialias 4
 gallery: $(BIN)/tgpso
 	$(BIN)/tgpso render --terrain rock --out docs/gallery/fixed-rock.gif $(GALLERY_OPTS)
