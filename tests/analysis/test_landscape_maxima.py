@@ -77,3 +77,17 @@ def test_bad_input_is_an_error() -> None:
         local_maxima(np.zeros((0, 2, 2)))
     with pytest.raises(ValueError, match="shape"):
         local_maxima(np.zeros((2, 2, 2)), np.zeros((2, 2), dtype=bool))
+
+
+def test_values_equal_to_within_the_tolerance_are_one_plateau() -> None:
+    """A standing robot's reward differs in the 16th digit from cell to cell: one plateau."""
+    grid = np.zeros((6, 1, 1))
+    grid[0:5, 0, 0] = [0.2 + 3e-17, 0.2 - 1e-16, 0.2 + 2e-16, 0.2, 0.2 - 5e-17]
+    assert local_maxima(grid, tol=0.0) != local_maxima(grid)
+    (top,) = local_maxima(grid)
+    assert top.index == (0, 0, 0) and top.size == 5 and top.value == max(grid.ravel())
+    # differences above the tolerance are physics: two peaks stay two
+    grid[0:3, 0, 0] = [0.5, 0.4, 0.5 + 1e-6]
+    assert len(local_maxima(grid)) == 2
+    with pytest.raises(ValueError, match="tol"):
+        local_maxima(grid, tol=-1.0)

@@ -4,10 +4,15 @@ The rule (``local_maxima``):
 
 - neighbours are the 26-neighbourhood in 3-D (every point of the 3 x 3 x 3 block around a
   point but itself; 8 in 2-D, 3**n - 1 in n-D), clipped at the edges of the grid;
-- a *plateau* is a connected set (in that neighbourhood) of points with equal value; a single
-  point is a plateau of one;
-- a plateau is a local maximum when every neighbour of it outside it is strictly lower; a
-  plateau with no neighbour outside (a constant grid) is one maximum, the global one;
+- values are *equal* when they differ by at most ``tol`` (default ``EQUAL_TOL`` = 1e-9): a
+  robot that stands still scores the same reward in every such cell up to the 16th digit
+  (e.g. 0.19999999993085257 and ...368 on dry sand), and physics that differs gives rewards
+  apart by 1e-6 or more;
+- a *plateau* is a connected set (in that neighbourhood) of points not below any neighbour by
+  more than ``tol``; a single point is a plateau of one; its value is its highest;
+- a plateau is a local maximum when every neighbour of it outside it is lower by more than
+  ``tol``; a plateau with no neighbour outside (a constant grid) is one maximum, the global
+  one;
 - a plateau made only of failed evaluations (``failed``; their reward is 0, the lowest a
   reward can be) counts only when it is the global best, i.e. when nothing walked;
 - NaN counts as lower than every number and is never a maximum.
@@ -25,7 +30,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy  # scipy.ndimage loads on first use, not when the CLI starts
 
-__all__ = ["Maximum", "local_maxima"]
+__all__ = ["EQUAL_TOL", "Maximum", "local_maxima"]
+
+EQUAL_TOL = 1e-9
+"""Rewards closer than this are equal (floating-point noise of one physical outcome)."""
 
 
 @dataclass(frozen=True)
@@ -43,22 +51,25 @@ def _expanded(box: tuple[slice, ...], shape: tuple[int, ...]) -> tuple[slice, ..
                  for s, n in zip(box, shape, strict=True))
 
 
-def local_maxima(values: np.ndarray, failed: np.ndarray | None = None) -> list[Maximum]:
+def local_maxima(values: np.ndarray, failed: np.ndarray | None = None,
+                 tol: float = EQUAL_TOL) -> list[Maximum]:
     """The local maxima of ``values`` (any dimension >= 1) by the rule in the module doc.
 
     ``failed`` (same shape, bool) marks failed evaluations.  Raises ``ValueError`` for an empty
-    grid or a ``failed`` mask of another shape."""
+    grid, a ``failed`` mask of another shape or a negative ``tol``."""
     grid = np.asarray(values, dtype=float)
     if grid.size == 0:
         raise ValueError("local maxima: the grid is empty")
     if failed is not None and np.shape(failed) != grid.shape:
         raise ValueError(f"local maxima: failed mask has shape {np.shape(failed)}, values "
                          f"{grid.shape}")
+    if not tol >= 0:
+        raise ValueError(f"local maxima: tol must be >= 0, got {tol}")
     grid = np.where(np.isnan(grid), -np.inf, grid)
     footprint = np.ones((3,) * grid.ndim, dtype=bool)
     # mode="nearest" repeats edge values, which are the edge point's own neighbours: the
     # filter is the maximum over the neighbourhood clipped at the edges
-    top = (grid >= scipy.ndimage.maximum_filter(grid, footprint=footprint, mode="nearest"))
+    top = (grid >= scipy.ndimage.maximum_filter(grid, footprint=footprint, mode="nearest") - tol)
     top &= np.isfinite(grid)
     labels, _ = scipy.ndimage.label(top, structure=footprint)
     best = float(grid.max())
@@ -68,9 +79,9 @@ def local_maxima(values: np.ndarray, failed: np.ndarray | None = None) -> list[M
             continue
         near = _expanded(box, grid.shape)
         plateau = labels[near] == number
-        value = float(grid[near][plateau][0])
+        value = float(grid[near][plateau].max())
         ring = scipy.ndimage.binary_dilation(plateau, structure=footprint) & ~plateau
-        if np.any(grid[near][ring] >= value):  # an equal neighbour below a higher one: a shelf
+        if np.any(grid[near][ring] >= value - tol):  # an equal neighbour below a higher one
             continue
         if failed is not None and np.all(np.asarray(failed)[near][plateau]) and value < best:
             continue
