@@ -95,6 +95,27 @@ def test_interrupted_in_the_grid_and_in_the_polish_resumes_to_the_same_bytes(
     same_files(reference, out)
 
 
+def test_a_finished_folder_without_its_summary_re_derives_it_without_simulating(
+        reference: Path, tmp_path: Path) -> None:
+    """No checkpoint (a finished folder whose landscape.json was removed, then a torn last
+    write): the whole rows are kept, none is simulated again, the summary is rebuilt."""
+    import shutil
+
+    out = tmp_path / "rock"
+    shutil.copytree(reference, out)
+    (out / "landscape.json").unlink()
+    kept = (out / "evaluations.csv.gz").read_bytes()
+    with (out / "evaluations.csv.gz").open("ab") as fh:
+        fh.write(b"\x1f\x8b\x08torn")
+    calls: list[int] = []
+    run_landscape(config(), out, workers=1, resume=True,
+                  progress=lambda done, total: calls.append(done))
+    assert (out / "evaluations.csv.gz").read_bytes() == kept
+    assert json.loads((out / "timing.json").read_text())["evaluations_this_session"] == 0
+    assert calls == []  # nothing was evaluated
+    same_files(reference, out)
+
+
 def test_a_folder_of_another_configuration_is_refused(reference: Path) -> None:
     with pytest.raises(ValueError, match=r"different landscape configuration \(differs in: "
                                          r"grid, polish_starts\); choose another --out"):

@@ -89,12 +89,16 @@ def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bo
 
 
 def _open_log(paths: LandscapePaths) -> GzipAppendLog:
-    """The data file cut back to its last checkpoint (rows after it are evaluated again)."""
+    """The data file cut back to its last checkpoint (rows after it are evaluated again).
+
+    Without a checkpoint (a crash before the first, or a finished folder whose landscape.json
+    was removed) every whole member is kept: a grid row is the same whenever it was written,
+    so nothing is evaluated twice and a finished folder re-derives landscape.json."""
     log = GzipAppendLog(paths.evaluations, COLUMNS)
     if paths.checkpoint.exists():
         log.truncate(int(read_json(paths.checkpoint)["csv_bytes"]))
     else:
-        log.truncate(log.header_size_bytes())
+        log.truncate(log.whole_members_bytes())
     return log
 
 

@@ -16,6 +16,7 @@ import json
 import math
 import os
 import tempfile
+import zlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -186,6 +187,22 @@ class GzipAppendLog(AppendLog):
     def header_size_bytes(self) -> int:
         """Size of the header member (where an empty log ends)."""
         return len(gzip_member(header_line(self.columns)))
+
+    def whole_members_bytes(self) -> int:
+        """Where the last whole member ends: every member is one fsynced ``append`` of whole
+        rows, so only the last can be torn (a crash while writing it), and is cut off."""
+        data = self.path.read_bytes()
+        end = 0
+        while end < len(data):
+            member = zlib.decompressobj(wbits=31)  # 31: one gzip member
+            try:
+                text = member.decompress(data[end:])
+            except zlib.error:
+                break
+            if not member.eof or (text and not text.endswith(b"\n")):
+                break
+            end = len(data) - len(member.unused_data)
+        return max(end, self.header_size_bytes())
 
     def _write_new(self, data: bytes) -> None:
         fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.",
