@@ -17,9 +17,6 @@ RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results"
 FOLDERS = sorted(p.parent for p in RESULTS.rglob("report.md")
                  if (p.parent / "compare.json").is_file()) if RESULTS.is_dir() else []
 """Comparison folders at any depth (docs/results/quick, docs/results/soil/quick, ...)."""
-_AWAITS = {"full": "docs/results/full predates re-derivable results: its per-run evaluations "
-                   "were never committed, so its report cannot be recomputed; it awaits the "
-                   "10-seed re-run of the full study (issue 11)"}
 
 
 def _drawn_with_this_matplotlib(png: bytes) -> bool:
@@ -32,8 +29,7 @@ def _drawn_with_this_matplotlib(png: bytes) -> bool:
 @pytest.mark.parametrize("folder", FOLDERS, ids=[str(p.relative_to(RESULTS)) for p in FOLDERS])
 def test_committed_report_follows_from_its_data(folder: Path, tmp_path: Path) -> None:
     if not has_dataset(folder):
-        pytest.skip(_AWAITS.get(str(folder.relative_to(RESULTS)),
-                                f"{folder} holds no per-run data (data/)"))
+        pytest.skip(f"{folder} holds no per-run data (data/)")
     write_report(folder, tmp_path)
     for name in REPORT_FILES:
         assert (tmp_path / name).read_bytes() == (folder / name).read_bytes(), name
