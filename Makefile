@@ -3,13 +3,27 @@ PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test test-all bench lint clean gallery bench-render
+.PHONY: run test test-all bench lint clean gallery bench-render constraints
 
-$(BIN)/tgpso: pyproject.toml
+# Installs the versions CI tested (constraints.txt); `make constraints` re-resolves them.
+$(BIN)/tgpso: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev]'
 	touch $@
+
+# Re-resolve every dependency from PyPI in a throwaway venv (no constraints) and freeze the
+# result; then run `make clean test lint` to test the new set before committing it.
+CONSTRAINTS_VENV := build/constraints-venv
+constraints:
+	rm -rf $(CONSTRAINTS_VENV)
+	$(PY) -m venv $(CONSTRAINTS_VENV)
+	$(CONSTRAINTS_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(CONSTRAINTS_VENV)/bin/python -m pip install --quiet '.[dev]'
+	{ echo "# The versions CI tested (Python 3.11, Linux x86-64): make and .ci/run install with -c constraints.txt."; \
+	  echo "# Regenerate (resolves afresh from PyPI in a throwaway venv, then freezes): make constraints"; \
+	  $(CONSTRAINTS_VENV)/bin/python -m pip freeze --exclude tgpso; } > constraints.txt
+	rm -rf $(CONSTRAINTS_VENV)
 
 run: $(BIN)/tgpso
 	$(BIN)/tgpso reproduce --quick --out out/reproduce --resume

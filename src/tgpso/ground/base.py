@@ -2,8 +2,9 @@
 
 A ground model is a frozen dataclass of its parameters that knows
 - how it enters a scene: ``uses_rigid_contact`` grounds are touched through MuJoCo contact
-  pairs (``contact_pair_xml``); a ground that computes its own foot forces every step (a soil
-  model, later) turns rigid contact off over its patches and applies forces to the foot bodies;
+  pairs (``contact_pair_xml``); a ground that computes its own foot forces every step (the
+  Bekker-Wong soil, ``ground/bekker_wong.py``) turns rigid contact off over its patches and
+  applies forces to the foot bodies;
 - which forces it applies each step (none for a rigid-contact ground) and what state it keeps
   per rollout (none for a rigid-contact ground);
 - how the foot force and the true sinkage are measured for it (``sensor_rows`` and
