@@ -14,6 +14,7 @@ import tgpso
 from tgpso.cli import main
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+USAGE = Path(__file__).resolve().parents[1] / "docs" / "USAGE.md"
 
 
 def _python_blocks() -> list[str]:
@@ -65,7 +66,7 @@ def test_optimize_gives_the_cli_run(capsys: pytest.CaptureFixture[str], tmp_path
 def test_the_readme_terrain_files_load(tmp_path: Path) -> None:
     from tgpso.ground import load_terrain_toml
 
-    blocks = re.findall(r"```toml\n(.*?)```", README.read_text(), flags=re.S)
+    blocks = re.findall(r"```toml\n(.*?)```", USAGE.read_text(), flags=re.S)
     assert len(blocks) >= 2  # a spring-damper ground and a soil
     models = set()
     for i, text in enumerate(blocks):

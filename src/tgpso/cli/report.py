@@ -15,6 +15,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="a folder written by tgpso reproduce or compare (holding data/)")
     p.add_argument("--out", type=Path, default=None,
                    help="where to write the report (default: RESULTS_DIR itself)")
+    p.add_argument("--findings", type=Path, default=None, metavar="FILE",
+                   help="also copy the report's findings into FILE's block for RESULTS_DIR "
+                        "(docs/FINDINGS.md)")
     p.set_defaults(handler=run)
 
 
@@ -28,7 +31,22 @@ def run(args: argparse.Namespace) -> int:
     except MissingDependencyError as exc:
         raise UsageError(str(exc)) from None
     print(f"report: {written['report']}")
+    if args.findings is not None:
+        _sync_findings(args.findings, args.results, Path(written["report"]))
+        print(f"findings: {args.findings}")
     return 0
+
+
+def _sync_findings(doc_path: Path, results: Path, report_path: Path) -> None:
+    from tgpso.analysis.findings_doc import findings_section, sync_findings
+
+    try:
+        doc = doc_path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(f"--findings {doc_path}: {exc.strerror or exc}") from None
+    section = findings_section(report_path.read_text(encoding="utf-8"))
+    doc_path.write_text(sync_findings(doc, results.as_posix().rstrip("/"), section),
+                        encoding="utf-8")
 
 
 def _refuse_unfinished(root: Path) -> None:
