@@ -41,11 +41,14 @@ ALLOWED: dict[str, set[str]] = {
     "provenance": {"ground", "reward"},
     "experiments": {"robot", "gait", "ground", "optim", "tasks", "terrain", "reward", "metrics",
                     "provenance", "analysis", "model", "sim"},
+    "landscape": {"robot", "gait", "ground", "tasks", "terrain", "reward", "metrics", "model",
+                  "sim", "optim", "provenance", "experiments", "analysis"},
     "analysis": set(),
     "api": {"gait", "ground", "tasks", "experiments"},
     "render": {"robot", "signals", "gait", "ground", "model", "sim", "tasks", "analysis"},
     "cli": {"api", "robot", "gait", "ground", "model", "tasks", "terrain", "reward", "metrics",
-            "optim", "experiments", "analysis", "provenance", "sim", "control", "render"},
+            "optim", "experiments", "landscape", "analysis", "provenance", "sim", "control",
+            "render"},
 }
 """``analysis`` reads results files only; ``optim`` knows nothing of robots; ``metrics``
 knows nothing of the simulator; nothing below ``sim`` touches MuJoCo (checked below); only

@@ -21,7 +21,7 @@ __all__ = ["SENSITIVITY_COLUMNS", "SENSITIVITY_DIR", "SENSITIVITY_FILE", "band_r
 
 SENSITIVITY_DIR = "sensitivity"
 SENSITIVITY_FILE = "sensitivity.json"
-"""What ``tgpso sensitivity`` writes (``experiments.sensitivity_run``)."""
+"""What ``tgpso sensitivity`` writes (``tgpso.landscape.sensitivity_run``)."""
 SENSITIVITY_COLUMNS = ("terrain", "parameter", "low", "high", "unit", "nominal_reward", "band_min",
                        "band_max", "nominal_gait_min", "nominal_gait_max", "variants")
 """One row per terrain and parameter ("all": every variant): the re-optimised reward's band

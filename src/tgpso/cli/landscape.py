@@ -16,7 +16,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
-from tgpso.experiments.landscape import DEFAULT_GRID, LandscapeConfig, run_landscape
+from tgpso.landscape.folder import DEFAULT_GRID, LandscapeConfig, run_landscape
 
 _JSON_KEYS = ("terrain", "grid_shape", "evaluations", "best", "best_grid", "polish_gain",
               "local_maxima", "numerics")
@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         if not (args.results / "compare.json").is_file():
             raise UsageError(f"--results: {args.results} is not a compare/reproduce results "
                              "folder (no compare.json)")
-        from tgpso.analysis.landscape_figures import method_bests
+        from tgpso.landscape.figures import method_bests
 
         method_bests(args.results, config.terrain.name)
     from tgpso.cli.progress import overall_bar
@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
                                 resume=args.resume, progress=bar.update_to)
     figures: dict[str, Path] = {}
     if not args.no_figures:
-        from tgpso.analysis.landscape_figures import write_landscape_figures
+        from tgpso.landscape.figures import write_landscape_figures
 
         figures = write_landscape_figures(args.out, results=args.results)
     if args.json:

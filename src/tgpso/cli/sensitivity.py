@@ -18,8 +18,8 @@ from tgpso.cli.common import (
     evaluator_settings,
     parse_floats,
 )
-from tgpso.experiments.sensitivity import PARAMETERS, parse_parameters, soil_of, text_table
-from tgpso.experiments.sensitivity_run import (
+from tgpso.landscape.sensitivity import PARAMETERS, parse_parameters, soil_of, text_table
+from tgpso.landscape.sensitivity_run import (
     DEFAULT_BUDGET,
     DEFAULT_STEPS,
     NominalOptimum,

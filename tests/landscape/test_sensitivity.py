@@ -13,7 +13,8 @@ import pytest
 
 import tgpso.tasks
 from tgpso.cli import main
-from tgpso.experiments.sensitivity import (
+from tgpso.ground import BekkerWong, resolve_terrain
+from tgpso.landscape.sensitivity import (
     NOMINAL,
     PARAMETERS,
     RangeRule,
@@ -23,14 +24,13 @@ from tgpso.experiments.sensitivity import (
     plausible_range,
     soil_of,
 )
-from tgpso.experiments.sensitivity_run import (
+from tgpso.landscape.sensitivity_run import (
     DEFAULT_STEPS,
     SensitivityConfig,
     run_configuration,
     run_sensitivity,
     simplex_axes,
 )
-from tgpso.ground import BekkerWong, resolve_terrain
 from tgpso.robot import DEFAULT_ROBOT
 from tgpso.tasks import EvaluatorSettings
 

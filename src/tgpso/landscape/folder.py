@@ -4,8 +4,8 @@ bounded local polish from the best of them, and numerical error bars at the opti
 The grid is ``np.linspace`` over each axis of ``tgpso.gait.params.BOUNDS`` (both ends
 included; default 16 x 11 x 16 over L 0-0.3 m, H 0-0.2 m, f 0.5-2 Hz), evaluated in chunks of
 ``chunk`` points in C order (f fastest, then H, then L).  The *reference optimum* is the best
-evaluation of the grid and the polish (``landscape_polish``); ``polish_gain`` is its reward
-minus the best grid point's.  Local maxima follow ``tgpso.analysis.landscape_maxima``.
+evaluation of the grid and the polish (``polish``); ``polish_gain`` is its reward
+minus the best grid point's.  Local maxima follow ``tgpso.landscape.maxima``.
 
 Files in the folder (``tgpso.analysis.landscape_load`` reads them back):
 
@@ -36,13 +36,6 @@ from typing import Any
 
 from tgpso.analysis.landscape_load import EVALUATIONS_FILE, LANDSCAPE_FILE
 from tgpso.experiments.executors import make_executor
-from tgpso.experiments.landscape_config import (
-    COLUMNS,
-    DEFAULT_GRID,
-    LandscapeConfig,
-    ProgressFn,
-)
-from tgpso.experiments.landscape_run import LandscapeRun
 from tgpso.experiments.records import (
     GzipAppendLog,
     json_text,
@@ -50,6 +43,13 @@ from tgpso.experiments.records import (
     read_json,
     write_json,
 )
+from tgpso.landscape.config import (
+    COLUMNS,
+    DEFAULT_GRID,
+    LandscapeConfig,
+    ProgressFn,
+)
+from tgpso.landscape.run import LandscapeRun
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
 

@@ -14,8 +14,8 @@ import pytest
 
 from tgpso.analysis.landscape_load import load_landscape
 from tgpso.cli import main
-from tgpso.experiments.landscape import COLUMNS, LandscapeConfig, run_landscape
 from tgpso.ground import resolve_terrain
+from tgpso.landscape.folder import COLUMNS, LandscapeConfig, run_landscape
 
 FILES = ("config.json", "evaluations.csv.gz", "landscape.json")
 TINY = {"grid": (2, 2, 3), "polish_starts": 2, "polish_evaluations": 2, "numerics": False,

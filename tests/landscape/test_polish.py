@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from tgpso.analysis.landscape_maxima import local_maxima
-from tgpso.experiments.landscape_polish import choose_starts, initial_simplex, polish_from
 from tgpso.gait.params import BOUNDS
+from tgpso.landscape.maxima import local_maxima
+from tgpso.landscape.polish import choose_starts, initial_simplex, polish_from
 
 AXES = tuple(np.linspace(lo, hi, n) for (lo, hi), n in zip(BOUNDS, (4, 3, 4), strict=True))
 PEAK = np.array([0.21, 0.13, 1.3])

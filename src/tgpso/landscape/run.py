@@ -11,12 +11,12 @@ from typing import Any
 import numpy as np
 
 from tgpso.analysis.landscape_load import AXIS_COLUMNS, GRID, INDEX_COLUMNS, POLISH
-from tgpso.analysis.landscape_maxima import local_maxima
 from tgpso.experiments.executors import Executor
-from tgpso.experiments.landscape_config import FORMAT, LandscapeConfig, ProgressFn
-from tgpso.experiments.landscape_numerics import numerics, numerics_evaluations
-from tgpso.experiments.landscape_polish import Gait, PolishResult, choose_starts, polish_from
 from tgpso.experiments.records import GzipAppendLog, read_rows, write_json
+from tgpso.landscape.config import FORMAT, LandscapeConfig, ProgressFn
+from tgpso.landscape.maxima import local_maxima
+from tgpso.landscape.numerics import numerics, numerics_evaluations
+from tgpso.landscape.polish import Gait, PolishResult, choose_starts, polish_from
 from tgpso.tasks.records import EVALUATION_COLUMNS
 
 __all__ = ["LandscapeRun"]

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy  # scipy.optimize loads on first use, not when the CLI starts
 
-from tgpso.analysis.landscape_maxima import Maximum
 from tgpso.gait.params import BOUNDS
+from tgpso.landscape.maxima import Maximum
 
 __all__ = ["PolishResult", "choose_starts", "polish_from"]
 

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from tgpso.analysis import export_dataset
-from tgpso.analysis.landscape_figures import QUANTITIES, method_bests, write_landscape_figures
 from tgpso.analysis.landscape_load import PLACE_COLUMNS, load_landscape
+from tgpso.landscape.figures import QUANTITIES, method_bests, write_landscape_figures
 
 AXES = (np.linspace(0.0, 0.3, 3), np.linspace(0.0, 0.2, 2), np.linspace(0.5, 2.0, 4))
 VALUES = ("reward", "speed_score", "stability_score", "efficiency_score", "cot", "sinkage_m")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tgpso.analysis.landscape_maxima import Maximum, local_maxima
+from tgpso.landscape.maxima import Maximum, local_maxima
 
 
 def test_a_single_peak() -> None:

@@ -1,9 +1,9 @@
 """`tgpso sensitivity`'s work: the nominal optimum of a soil (a landscape folder's ``best``, or
-a given gait) evaluated and re-optimised under each variant of ``tgpso.experiments.sensitivity``.
+a given gait) evaluated and re-optimised under each variant of ``tgpso.landscape.sensitivity``.
 
 Per distinct configuration (a variant equal to the nominal, e.g. a range end at the nominal
 value, is computed once): one ``Evaluator`` on that soil and robot evaluates the nominal gait,
-then ``landscape_polish.polish_from`` runs a bounded Nelder-Mead from it with an exact budget
+then ``polish.polish_from`` runs a bounded Nelder-Mead from it with an exact budget
 of ``budget`` simulations (its initial simplex: the gait and one step of ``steps`` along each
 axis, inward at a bound; a landscape's own grid spacing, or the default grid's).  So each
 configuration costs at most 1 + ``budget`` simulations.
@@ -31,10 +31,12 @@ import numpy as np
 
 from tgpso.analysis.landscape_load import read_summary
 from tgpso.analysis.sensitivity_band import SENSITIVITY_FILE
-from tgpso.experiments.landscape_config import DEFAULT_GRID
-from tgpso.experiments.landscape_polish import Gait, Index, polish_from
 from tgpso.experiments.records import json_text, read_json, write_atomic, write_json
-from tgpso.experiments.sensitivity import (
+from tgpso.gait.params import BOUNDS, GaitParams
+from tgpso.ground import BekkerWong
+from tgpso.landscape.config import DEFAULT_GRID
+from tgpso.landscape.polish import Gait, Index, polish_from
+from tgpso.landscape.sensitivity import (
     NOMINAL,
     PARAMETERS,
     Variant,
@@ -43,8 +45,6 @@ from tgpso.experiments.sensitivity import (
     markdown_table,
     plausible_ranges,
 )
-from tgpso.gait.params import BOUNDS, GaitParams
-from tgpso.ground import BekkerWong
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.tasks import EvaluatorSettings
 
