@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from tgpso.analysis import convergence_rows, evals_to_within, load_comparison, median_band
-from tgpso.analysis.convergence import iterations_to_within
 from tgpso.analysis.load import Run
+from tgpso.analysis.statistics.convergence import iterations_to_within
 
 
 def test_evals_to_within_hand_case() -> None:

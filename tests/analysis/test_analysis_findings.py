@@ -7,13 +7,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 from tgpso.analysis import load_comparison, table3_rows
-from tgpso.analysis.findings import (
+from tgpso.analysis.paper import PAPER_TABLE2, PAPER_TABLE3
+from tgpso.analysis.report.findings import (
     convergence_findings,
     gait_findings,
     indicator_findings,
     level_findings,
 )
-from tgpso.analysis.paper import PAPER_TABLE2, PAPER_TABLE3
 
 
 def test_paper_constants_are_consistent() -> None:

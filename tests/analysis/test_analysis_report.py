@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from tgpso.analysis import write_comparison
-from tgpso.analysis.claims import ranking_findings
-from tgpso.analysis.report import _num
+from tgpso.analysis.report.claims import ranking_findings
+from tgpso.analysis.report.render import _num
 from tgpso.optim import MissingDependencyError
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -96,6 +96,6 @@ def test_missing_matplotlib_is_an_error_not_a_silent_skip(
     import sys
 
     root = make_compare(terrains=("clay",), seeds=(0, 1, 2))
-    monkeypatch.setitem(sys.modules, "tgpso.analysis.figures", None)  # import fails
+    monkeypatch.setitem(sys.modules, "tgpso.analysis.figures.comparison", None)  # import fails
     with pytest.raises(MissingDependencyError, match="matplotlib"):
         write_comparison(root)

@@ -19,8 +19,8 @@ from tgpso.analysis import (
     stats_rows,
     tost,
 )
-from tgpso.analysis import inference as inf
-from tgpso.analysis.stats import verdict
+from tgpso.analysis.statistics import inference as inf
+from tgpso.analysis.statistics.stats import verdict
 
 
 def test_holm_hand_computed() -> None:

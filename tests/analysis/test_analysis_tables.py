@@ -11,7 +11,7 @@ import pytest
 
 from tgpso.analysis import load_comparison, median_run, table2_rows, table3_rows
 from tgpso.analysis.load import Run
-from tgpso.analysis.tables import TABLE3_COLUMNS, format_value, write_csv
+from tgpso.analysis.statistics.tables import TABLE3_COLUMNS, format_value, write_csv
 
 
 def test_median_run_odd_is_the_median(run_factory: Callable[..., Run]) -> None:

@@ -12,7 +12,7 @@ import pytest
 
 from tgpso.analysis import export_dataset, write_report
 from tgpso.analysis.dataset import load_dataset
-from tgpso.analysis.landscape_gap import GAP_COLUMNS, gap_rows, read_references
+from tgpso.analysis.statistics.gaps import GAP_COLUMNS, gap_rows, read_references
 
 
 def write_landscape(results: Path, terrain: str, reward: float,

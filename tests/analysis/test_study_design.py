@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from tgpso.analysis.paper import PAPER_TABLE3, display_name
-from tgpso.analysis.stats import family_of
+from tgpso.analysis.statistics.stats import family_of
 from tgpso.experiments.config import algorithm_names
 from tgpso.experiments.reproduce import FULL, PAPER_ALGORITHMS, QUICK, STUDY_ALGORITHMS
 

@@ -1,8 +1,13 @@
 """Analysis of finished comparisons: tables, statistics, figures and a report beside the paper.
 
-Reads results folders from disk (never live objects); the only package that imports matplotlib
-(lazily, in ``figures``).  A results folder keeps compact per-run data (``data/``, see
-``dataset``) and the report is a function of that folder alone.
+Reads results folders from disk (never live objects).  A results folder keeps compact per-run
+data (``data/``, see ``dataset``) and the report is a function of that folder alone.
+
+- the readers and the paper's values: ``load``, ``dataset``, ``landscape_load``,
+  ``sensitivity_band``, ``paper`` (import no subpackage);
+- ``statistics/``: tables, tests, convergence, re-seeding, gaps (no prose, no figures);
+- ``figures/``: PNG files (matplotlib, imported only to draw; never the report);
+- ``report/``: the report's prose and the writer of a folder's report (the top).
 
 Usage::
 
@@ -11,15 +16,16 @@ Usage::
     write_report(Path("docs/results/quick"), Path("/tmp/again"))   # the same bytes again
 """
 
-from tgpso.analysis.comparison import REPORT_FILES, write_comparison, write_report
-from tgpso.analysis.convergence import (
+from tgpso.analysis.dataset import export_dataset, has_dataset, load_dataset
+from tgpso.analysis.load import Comparison, Run, load_comparison, load_run
+from tgpso.analysis.report.writer import REPORT_FILES, write_comparison, write_report
+from tgpso.analysis.statistics.convergence import (
     CONVERGENCE_COLUMNS,
     convergence_rows,
     evals_to_within,
     median_band,
 )
-from tgpso.analysis.dataset import export_dataset, has_dataset, load_dataset
-from tgpso.analysis.inference import (
+from tgpso.analysis.statistics.inference import (
     TestResult,
     cliffs_delta,
     holm,
@@ -28,10 +34,9 @@ from tgpso.analysis.inference import (
     signed_rank,
     tost,
 )
-from tgpso.analysis.load import Comparison, Run, load_comparison, load_run
-from tgpso.analysis.reseeding import RESEED_COLUMNS, reseed_rows
-from tgpso.analysis.stats import STATS_COLUMNS, practical_margin, stats_rows
-from tgpso.analysis.tables import (
+from tgpso.analysis.statistics.reseeding import RESEED_COLUMNS, reseed_rows
+from tgpso.analysis.statistics.stats import STATS_COLUMNS, practical_margin, stats_rows
+from tgpso.analysis.statistics.tables import (
     TABLE2_COLUMNS,
     TABLE3_COLUMNS,
     median_run,

@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     result = run_bevameter(args.terrain, settings)
     record = result.to_dict()
     if args.plot is not None:
-        from tgpso.analysis.soil_figures import write_bevameter_figure
+        from tgpso.analysis.figures.soil import write_bevameter_figure
 
         write_bevameter_figure(record, args.plot)
     if args.json:

@@ -158,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
     if args.compare:
         record["comparison"] = [comparison_row(r) for r in (result, *others)]
     if args.plot:
-        from tgpso.analysis.course_figure import plot_course
+        from tgpso.analysis.figures.course import plot_course
 
         plot_course(record, args.plot)
     if args.video:

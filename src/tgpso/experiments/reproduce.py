@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from tgpso.analysis import export_dataset, load_dataset, table2_rows, write_report
-from tgpso.analysis.tables import TABLE2_COLUMNS, write_csv
+from tgpso.analysis.statistics.tables import TABLE2_COLUMNS, write_csv
 from tgpso.experiments.compare import CompareConfig, run_comparison
 from tgpso.experiments.crossterrain import (
     cross_evaluate,

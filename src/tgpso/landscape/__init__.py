@@ -13,7 +13,7 @@ the optimum, slices through it, and the soil optimum's sensitivity band.
   under the unmeasured soil and robot parameters.
 
 The folder's layout and reader are ``tgpso.analysis.landscape_load`` and each run's gap to the
-optimum is ``tgpso.analysis.landscape_gap``: the comparison's report reads them, and
+optimum is ``tgpso.analysis.statistics.gaps``: the comparison's report reads them, and
 ``analysis`` sits below this package.  Import the modules themselves (this face is empty, so
 that reading a folder does not load the simulator).
 """

@@ -21,7 +21,7 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
 from tgpso.analysis.dataset import load_dataset
-from tgpso.analysis.figures import _color
+from tgpso.analysis.figures.comparison import method_color
 from tgpso.analysis.landscape_load import Landscape, load_landscape
 from tgpso.analysis.paper import display_name
 
@@ -76,7 +76,7 @@ def _methods(ax: Axes, points: Points, columns: tuple[int, int]) -> None:
     algorithms = list(points)
     for number, (algorithm, gaits) in enumerate(points.items()):
         ax.plot(gaits[:, columns[0]], gaits[:, columns[1]], _MARKERS[number % len(_MARKERS)],
-                ms=6, mfc=_color(algorithm, algorithms), mec="k", mew=0.6, ls="none",
+                ms=6, mfc=method_color(algorithm, algorithms), mec="k", mew=0.6, ls="none",
                 alpha=0.85, label=display_name(algorithm), clip_on=False, zorder=4)
 
 

@@ -1,7 +1,7 @@
 """Records of a course walk: columns derived once from the dataclasses, captions for video.
 
 ``course_record(result)`` is the JSON-ready dict of a walk (what ``tgpso course --json``
-prints and ``tgpso.analysis.course_figure`` plots): the headline keys ``COURSE_HEADLINE``,
+prints and ``tgpso.analysis.figures.course`` plots): the headline keys ``COURSE_HEADLINE``,
 ``segments`` (``SEGMENT_COLUMNS``), ``cycles`` (``CYCLE_COLUMNS``) and ``landings``
 (``LANDING_COLUMNS``), each row built from its dataclass with exactly those keys.
 ``captions(result, fps)`` gives one ``Caption`` per video frame (time, detected class, gait).

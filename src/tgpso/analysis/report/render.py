@@ -12,10 +12,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tgpso.analysis import claims, findings
 from tgpso.analysis.load import Comparison
 from tgpso.analysis.paper import display_name
-from tgpso.analysis.reseeding import reseed_findings
+from tgpso.analysis.report import claims, findings
+from tgpso.analysis.statistics.reseeding import reseed_findings
 
 __all__ = ["ReportInputs", "markdown_table", "render_report"]
 
@@ -38,7 +38,7 @@ class ReportInputs:
     missing_figures: str = ""
     """Why figures are absent (only when they were not requested); empty when drawn."""
     gap: Sequence[Row] = ()
-    """gap.csv's rows (``landscape_gap``); the report has its section only when present."""
+    """gap.csv's rows (``statistics.gaps``); the report has its section only when present."""
     gap_tolerance: float = 0.005
     sensitivity: Sequence[Row] = ()
     """``sensitivity_band.band_rows``; the report has its section only when present."""

@@ -10,7 +10,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from tgpso.analysis import inference as inf
 from tgpso.analysis.load import GAIT_COLUMNS, Comparison
 from tgpso.analysis.paper import (
     PAPER_BEST_INDICATOR,
@@ -20,6 +19,7 @@ from tgpso.analysis.paper import (
     display_name,
     leading_indicator,
 )
+from tgpso.analysis.statistics import inference as inf
 
 __all__ = [
     "PAPER_TIE",

@@ -3,7 +3,7 @@ folder's compact data alone.
 
 - ``write_report(results_dir, out_dir)`` reads ``compare.json``, ``data/`` (see ``dataset``)
   and, when present, ``cross_terrain.csv`` and ``landscape/<terrain>/landscape.json`` (see
-  ``landscape_gap``), and writes ``table3.csv``, ``table2.csv``, ``stats.csv``,
+  ``statistics.gaps``), and writes ``table3.csv``, ``table2.csv``, ``stats.csv``,
   ``convergence.csv``, ``reseeding.csv``, ``gap.csv`` (only with a landscape),
   ``figures/*.png`` and ``report.md`` into ``out_dir``.  The same folder gives the same
   bytes (``tgpso report``).
@@ -20,22 +20,22 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from tgpso.analysis.convergence import CONVERGENCE_COLUMNS, convergence_rows
 from tgpso.analysis.dataset import export_dataset, load_dataset
-from tgpso.analysis.landscape_gap import (
+from tgpso.analysis.load import Comparison
+from tgpso.analysis.report.notes import results_notes
+from tgpso.analysis.report.render import ReportInputs, render_report
+from tgpso.analysis.sensitivity_band import SENSITIVITY_COLUMNS, band_rows
+from tgpso.analysis.statistics.convergence import CONVERGENCE_COLUMNS, convergence_rows
+from tgpso.analysis.statistics.gaps import (
     GAP_COLUMNS,
     GAP_FILE,
     GAP_TOLERANCE,
     gap_rows,
     read_references,
 )
-from tgpso.analysis.load import Comparison
-from tgpso.analysis.notes import results_notes
-from tgpso.analysis.report import ReportInputs, render_report
-from tgpso.analysis.reseeding import RESEED_COLUMNS, reseed_rows
-from tgpso.analysis.sensitivity_band import SENSITIVITY_COLUMNS, band_rows
-from tgpso.analysis.stats import STATS_COLUMNS, stats_rows
-from tgpso.analysis.tables import (
+from tgpso.analysis.statistics.reseeding import RESEED_COLUMNS, reseed_rows
+from tgpso.analysis.statistics.stats import STATS_COLUMNS, stats_rows
+from tgpso.analysis.statistics.tables import (
     TABLE2_COLUMNS,
     TABLE3_COLUMNS,
     table2_rows,
@@ -53,7 +53,7 @@ REPORT_FILES = ("table3.csv", "table2.csv", "stats.csv", "convergence.csv", "res
 
 def _draw(comparison: Comparison, out_dir: Path, reference: str) -> dict[str, Path]:
     try:
-        from tgpso.analysis.figures import write_figures
+        from tgpso.analysis.figures.comparison import write_figures
     except ImportError as exc:
         raise MissingDependencyError(
             f"figures need matplotlib, a core dependency of tgpso ({exc}); reinstall tgpso "

@@ -28,10 +28,10 @@ from functools import partial
 
 import numpy as np
 
-from tgpso.analysis import inference as inf
-from tgpso.analysis.convergence import CONSTANT_ALGORITHMS, evals_to_within
 from tgpso.analysis.load import Comparison, Run
-from tgpso.analysis.tables import best_rewards
+from tgpso.analysis.statistics import inference as inf
+from tgpso.analysis.statistics.convergence import CONSTANT_ALGORITHMS, evals_to_within
+from tgpso.analysis.statistics.tables import best_rewards
 
 __all__ = [
     "ABLATIONS",

@@ -4,7 +4,7 @@
   medians are equal), then what the tests say about the reference's place in it.  The paper's
   ranking (one run per method, no test) is compared only with ours of the same kind: the order
   of point estimates.
-- ``significance_findings``: per Holm family (see ``stats``), the verdicts, per method across
+- ``significance_findings``: per Holm family (``statistics.stats``), the verdicts, per method across
   terrains, with Holm-adjusted p, the TOST result and Cliff's delta with its interval.
 - ``detectability_findings``: the smallest p each family's test can reach with these seeds and
   the smallest effect that can then be declared.
@@ -15,10 +15,10 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from itertools import pairwise
 
-from tgpso.analysis import inference as inf
-from tgpso.analysis.findings import PAPER_TIE, leaders, names, number
 from tgpso.analysis.paper import PAPER_TABLE3, display_name
-from tgpso.analysis.stats import rows_by_family
+from tgpso.analysis.report.findings import PAPER_TIE, leaders, names, number
+from tgpso.analysis.statistics import inference as inf
+from tgpso.analysis.statistics.stats import rows_by_family
 
 __all__ = ["FAMILY_CLAIMS", "detectability_findings", "margin_findings", "ranking_findings",
            "significance_findings"]

@@ -1,4 +1,4 @@
-"""The paper's figures from a comparison folder, as PNG files (the project's only matplotlib user).
+"""The paper's figures from a comparison folder, as PNG files.
 
 Uses matplotlib's object API with the Agg canvas, so importing this module never changes the
 caller's pyplot backend and needs no display.
@@ -26,7 +26,6 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from tgpso.analysis.convergence import CONSTANT_ALGORITHMS, median_band
 from tgpso.analysis.load import Comparison, Run
 from tgpso.analysis.paper import (
     PAPER_FINAL_FITNESS,
@@ -36,9 +35,11 @@ from tgpso.analysis.paper import (
     display_name,
     leading_indicator,
 )
-from tgpso.analysis.tables import median_run
+from tgpso.analysis.statistics.convergence import CONSTANT_ALGORITHMS, median_band
+from tgpso.analysis.statistics.tables import median_run
 
 __all__ = [
+    "method_color",
     "plot_convergence",
     "plot_exploration",
     "plot_final_rewards",
@@ -55,7 +56,8 @@ _BOX = ((0.0, 0.3), (0.0, 0.2), (0.5, 2.0))
 """The SPEC section 2 search box (L m, H m, f Hz), the default extent of the 3-D axes."""
 
 
-def _color(algorithm: str, algorithms: Sequence[str]) -> str:
+def method_color(algorithm: str, algorithms: Sequence[str]) -> str:
+    """A method's colour, the same in every figure (the landscape's slices too)."""
     if algorithm in _COLORS:
         return _COLORS[algorithm]
     spare = [a for a in algorithms if a not in _COLORS]
@@ -89,7 +91,7 @@ def plot_convergence(comparison: Comparison, terrain: str, path: Path) -> Path:
     algorithms = comparison.algorithms
     for algorithm in algorithms:
         runs = comparison.group(terrain, algorithm)
-        color, name = _color(algorithm, algorithms), display_name(algorithm)
+        color, name = method_color(algorithm, algorithms), display_name(algorithm)
         if algorithm in CONSTANT_ALGORITHMS:
             level = float(np.median([run.best_so_far()[-1] for run in runs]))
             for ax in (by_evals, by_iters):
@@ -138,7 +140,7 @@ def plot_final_rewards(comparison: Comparison, path: Path) -> Path:
     ax = fig.subplots()
     width = 0.8 / len(algorithms)
     offsets = (np.arange(len(algorithms)) - (len(algorithms) - 1) / 2) * width
-    colors = [_color(a, algorithms) for a in algorithms]
+    colors = [method_color(a, algorithms) for a in algorithms]
     for t_index, terrain in enumerate(terrains):
         samples = [np.asarray([r.best_reward for r in comparison.group(terrain, a)])
                    for a in algorithms]
@@ -167,7 +169,7 @@ def plot_indicator(comparison: Comparison, terrain: str, path: Path) -> Path:
     ax = fig.subplots()
     samples = [np.asarray([r.best_value(indicator.key) for r in comparison.group(terrain, a)])
                for a in algorithms]
-    colors = [_color(a, algorithms) for a in algorithms]
+    colors = [method_color(a, algorithms) for a in algorithms]
     _boxes(ax, list(range(len(algorithms))), samples, colors, 0.6)
     quoted = PAPER_INDICATOR_VALUES.get(terrain, {})
     label: str | None = "paper (quoted in its text)"
