@@ -1,19 +1,22 @@
 """`tgpso landscape` on tiny grids: complete files, the same bytes with 1 or 2 workers and
 after interruptions, another configuration refused, bad grids refused by the CLI, soil and
-exact-rock numerics."""
+exact-rock numerics, a results folder's report rewritten with the gap to the optimum."""
 
 from __future__ import annotations
 
 import gzip
 import json
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from tgpso.analysis.landscape_load import load_landscape
+from tgpso.analysis import export_dataset
+from tgpso.analysis.landscape_load import load_landscape, read_summary
 from tgpso.cli import main
+from tgpso.cli.landscape import _gap_report
 from tgpso.ground import resolve_terrain
 from tgpso.landscape.folder import COLUMNS, LandscapeConfig, run_landscape
 
@@ -157,6 +160,29 @@ def test_the_cli_on_soil_prints_json_and_draws_figures(tmp_path: Path,
     assert len(report["figures"]) == 6
     for png in report["figures"]:
         assert Path(png).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_written_into_a_results_folder_the_landscape_rewrites_its_report_with_the_gap(
+        reference: Path, tmp_path: Path, make_compare: Callable[..., Path],
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """README: written to RESULTS/landscape/<terrain>/ with --results RESULTS, the landscape
+    adds each method's gap to that folder's report and gap.csv (no `tgpso report` needed)."""
+    results = make_compare("results", terrains=("rock", "sand"), seeds=(0, 1))
+    export_dataset(results)
+    out = results / "landscape" / "rock"
+    # written elsewhere, the report could not read it: left alone
+    assert _gap_report(results, tmp_path / "rock", "rock") == (None, out)
+    assert not (results / "gap.csv").exists() and not (results / "report.md").exists()
+    shutil.copytree(reference, out)  # the finished landscape, without simulating it again
+    monkeypatch.setattr("tgpso.cli.landscape.run_landscape",
+                        lambda config, folder, **_: read_summary(folder))
+    assert main(["landscape", "--terrain", "rock", "--grid", "2,2,3", "--no-numerics",
+                 "--no-figures", "--results", str(results), "--out", str(out), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["report"] == str(results / "report.md")
+    gap = (results / "gap.csv").read_text().splitlines()
+    assert len(gap) == 1 + 3 and all(line.startswith("rock,") for line in gap[1:])  # 3 methods
+    assert "## Gap to the reference optimum" in (results / "report.md").read_text()
 
 
 @pytest.mark.slow

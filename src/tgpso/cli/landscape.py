@@ -42,7 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="skip re-evaluating the optimum at half the time step (and on exact rock)")
     p.add_argument("--results", type=Path, default=None, metavar="DIR",
                    help="a compare/reproduce results folder: mark each method's best gaits on "
-                        "this terrain in the figures")
+                        "this terrain in the figures; with --out DIR/landscape/<terrain>, "
+                        "also rewrite DIR's report with each method's gap to this optimum "
+                        "(gap.csv), as `tgpso report DIR` does")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_executor_options(p)
@@ -88,12 +90,34 @@ def run(args: argparse.Namespace) -> int:
         from tgpso.landscape.figures import write_landscape_figures
 
         figures = write_landscape_figures(args.out, results=args.results)
+    report, read_at = _gap_report(args.results, args.out, config.terrain.name)
     if args.json:
         print(dumps({**{k: summary[k] for k in _JSON_KEYS}, "out": str(args.out),
-                     "figures": [str(p) for p in figures.values()]}))
+                     "figures": [str(p) for p in figures.values()],
+                     "report": None if report is None else str(report)}))
     else:
         print(text_summary(summary, args.out))
+        if report is not None:
+            print(f"{report}: rewritten with each method's gap to this optimum (gap.csv)")
+        elif read_at is not None:
+            print(f"the gap to this optimum enters {args.results}'s report from {read_at}")
     return 0
+
+
+def _gap_report(results: Path | None, out: Path, terrain: str) -> tuple[Path | None,
+                                                                     Path | None]:
+    """The results folder's report rewritten as ``tgpso report`` does (``write_report``; its
+    figures only if it has them), now with the gap section and gap.csv, when the landscape was
+    written where that report reads it; and that place."""
+    if results is None:
+        return None, None
+    from tgpso.analysis import write_report  # scipy.stats: only when reporting
+    from tgpso.analysis.statistics.gaps import LANDSCAPE_DIR
+
+    read_at = results / LANDSCAPE_DIR / terrain
+    if out.resolve() != read_at.resolve():
+        return None, read_at
+    return write_report(results, figures=(results / "figures").is_dir())["report"], read_at
 
 
 def _gait(record: dict[str, Any]) -> str:
