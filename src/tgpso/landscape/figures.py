@@ -3,16 +3,21 @@
 One PNG per quantity (``landscape_<column>.png`` in ``DIR/figures/``): the reward, the three
 objective scores (speed, stability, efficiency), the cost of transport and the stance
 sinkage, each as two panels: over (L, f) at the grid's H nearest the optimum's, and over
-(L, H) at the grid's f nearest the optimum's.  The reference optimum is a star (projected onto
-the slice), failed grid points are crosses, and with a compare/reproduce results folder each
-method's best gaits on the terrain (one marker shape per method, every seed) are drawn too,
-also projected.  Reads the landscape folder (and the results folder's data/) only.
+(L, H) at the grid's f nearest the optimum's; each panel's title names the plane drawn and
+where the optimum lies, and its colour bar the quantity.  The reference optimum is a filled
+star when it lies in the drawn plane, and a hollow star (its projection) when it lies off it
+(a polished optimum between grid planes, or a coarse grid), so it never marks a cell whose
+value it does not have.  Failed grid points are crosses, and with a compare/reproduce results
+folder each method's best gaits on the terrain (one marker shape per method, every seed) are
+drawn too, projected.  Reads the landscape folder (and the results folder's data/) only.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -25,7 +30,8 @@ from tgpso.analysis.figures.comparison import method_color
 from tgpso.analysis.landscape_load import Landscape, load_landscape
 from tgpso.analysis.paper import display_name
 
-__all__ = ["QUANTITIES", "method_bests", "plot_slices", "write_landscape_figures"]
+__all__ = ["QUANTITIES", "Plane", "method_bests", "plot_slices", "slice_figure", "slice_plane",
+           "write_landscape_figures"]
 
 DPI = 110
 QUANTITIES: tuple[tuple[str, str, float], ...] = (
@@ -54,22 +60,51 @@ def method_bests(results_dir: Path, terrain: str) -> dict[str, np.ndarray]:
             for a in comparison.algorithms}
 
 
-def _nearest(axis: np.ndarray, value: float) -> int:
-    return int(np.argmin(np.abs(axis - value)))
+@dataclass(frozen=True)
+class Plane:
+    """The grid plane a slice draws: its index and value on the cut axis, and whether the
+    optimum (``optimum``, on the same axis) lies in it."""
+
+    index: int
+    value: float
+    optimum: float
+    on_plane: bool
+
+    def describe(self, name: str, unit: str, digits: int) -> str:
+        """Two title lines: the plane drawn, and where the optimum lies relative to it."""
+        at = f"at {name} = {self.value:.{digits}f} {unit}"
+        if self.on_plane:
+            return f"{at}\nthe optimum's plane (filled star: the optimum)"
+        return (f"{at}, the grid plane nearest the optimum\noptimum at {name} = "
+                f"{self.optimum:.{digits}f} {unit}, off this plane (hollow star: its projection)")
+
+
+def slice_plane(axis: np.ndarray, optimum: float) -> Plane:
+    """The grid plane of ``axis`` nearest ``optimum``; in it when equal to within 1e-9 of the
+    axis' span (grid values are written exactly; a polished optimum falls between planes)."""
+    index = int(np.argmin(np.abs(axis - optimum)))
+    value = float(axis[index])
+    span = float(axis[-1] - axis[0]) if len(axis) > 1 else 1.0
+    return Plane(index, value, float(optimum), abs(value - optimum) <= 1e-9 * abs(span))
 
 
 def _panel(ax: Axes, x: np.ndarray, y: np.ndarray, values: np.ndarray, failed: np.ndarray,
-           norm: Normalize, optimum: tuple[float, float]) -> None:
+           norm: Normalize, optimum: tuple[float, float], on_plane: bool, label: str) -> None:
     mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(values.T), shading="nearest",
                          cmap="viridis", norm=norm)
     xx, yy = np.meshgrid(x, y, indexing="ij")
     if failed.any():
         ax.plot(xx[failed], yy[failed], "x", color="0.85", ms=5, mew=1.2, ls="none",
                 label="failed")
-    ax.plot([optimum[0]], [optimum[1]], "*", color="red", mec="k", ms=16, ls="none",
-            label="reference optimum", clip_on=False, zorder=5)
+    if on_plane:
+        ax.plot([optimum[0]], [optimum[1]], "*", color="red", mec="k", ms=16, ls="none",
+                label="reference optimum (in this plane)", clip_on=False, zorder=5)
+    else:
+        ax.plot([optimum[0]], [optimum[1]], "*", mfc="none", mec="red", mew=1.6, ms=16,
+                ls="none", label="reference optimum, projected (off this plane)",
+                clip_on=False, zorder=5)
     ax.set(xlim=(x[0], x[-1]), ylim=(y[0], y[-1]))
-    ax.figure.colorbar(mesh, ax=ax)
+    ax.figure.colorbar(mesh, ax=ax, label=label)
 
 
 def _methods(ax: Axes, points: Points, columns: tuple[int, int]) -> None:
@@ -80,36 +115,49 @@ def _methods(ax: Axes, points: Points, columns: tuple[int, int]) -> None:
                 alpha=0.85, label=display_name(algorithm), clip_on=False, zorder=4)
 
 
-def plot_slices(land: Landscape, column: str, label: str, factor: float, path: Path,
-                points: Points | None = None) -> Path:
+def slice_figure(land: Landscape, column: str, label: str, factor: float,
+                 points: Points | None = None) -> Figure:
     """Two slices of ``column`` through the reference optimum (see the module doc)."""
     lengths, heights, freqs = land.axes
     best = land.best_gait()
-    j, k = _nearest(heights, best[1]), _nearest(freqs, best[2])
+    at_h, at_f = slice_plane(heights, best[1]), slice_plane(freqs, best[2])
+    j, k = at_h.index, at_f.index
     values, failed = land.grid(column) * factor, land.grid("failed") > 0
     slices = (values[:, j, :], values[:, :, k])
     finite = np.concatenate([s[np.isfinite(s)] for s in slices])
     norm = Normalize(float(finite.min()), float(finite.max())) if finite.size else Normalize()
-    fig = Figure(figsize=(11.5, 5.0), layout="constrained")
+    fig = Figure(figsize=(11.5, 5.4), layout="constrained")
     FigureCanvasAgg(fig)
     left, right = fig.subplots(1, 2)
-    _panel(left, lengths, freqs, slices[0], failed[:, j, :], norm, (best[0], best[2]))
-    _panel(right, lengths, heights, slices[1], failed[:, :, k], norm, (best[0], best[1]))
+    _panel(left, lengths, freqs, slices[0], failed[:, j, :], norm, (best[0], best[2]),
+           at_h.on_plane, label)
+    _panel(right, lengths, heights, slices[1], failed[:, :, k], norm, (best[0], best[1]),
+           at_f.on_plane, label)
     if points:
         _methods(left, points, (0, 2))
         _methods(right, points, (0, 1))
-    left.set(xlabel="step length L (m)", ylabel="step frequency f (Hz)",
-             title=f"over (L, f) at H = {heights[j]:.3f} m (optimum {best[1]:.3f} m)")
-    right.set(xlabel="step length L (m)", ylabel="step height H (m)",
-              title=f"over (L, H) at f = {freqs[k]:.2f} Hz (optimum {best[2]:.2f} Hz)")
-    handles, labels = right.get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=8, loc="outside lower center", markerscale=0.7,
-               ncols=min(len(labels), 6))
+    left.set(xlabel="step length L (m)", ylabel="step frequency f (Hz)")
+    left.set_title(f"over (L, f) {at_h.describe('H', 'm', 3)}", fontsize=9)
+    right.set(xlabel="step length L (m)", ylabel="step height H (m)")
+    right.set_title(f"over (L, H) {at_f.describe('f', 'Hz', 2)}", fontsize=9)
+    legend: dict[str, Any] = {}
+    for ax in (left, right):  # each panel may mark the optimum differently
+        for handle, name in zip(*ax.get_legend_handles_labels(), strict=True):
+            legend.setdefault(name, handle)
+    fig.legend(list(legend.values()), list(legend), fontsize=8, loc="outside lower center",
+               markerscale=0.7, ncols=min(len(legend), 6))
     reward = float(land.summary["best"]["reward"])
     fig.suptitle(f"{land.summary.get('terrain', '')}: {label} through the reference optimum "
                  f"(L {best[0]:.3f} m, H {best[1]:.3f} m, f {best[2]:.2f} Hz, reward "
                  f"{reward:.4f})" + ("\nmarkers: each method's best gaits, projected onto the "
                                      "slice" if points else ""))
+    return fig
+
+
+def plot_slices(land: Landscape, column: str, label: str, factor: float, path: Path,
+                points: Points | None = None) -> Path:
+    """``slice_figure`` as a PNG at ``path``."""
+    fig = slice_figure(land, column, label, factor, points)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=DPI)
     return path
