@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tgpso.analysis.findings_doc import blocks, findings_section, sync_findings
+from tgpso.analysis.report.findings_doc import blocks, findings_section, sync_findings
 from tgpso.cli import build_parser
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _sync_findings(doc_path: Path, results: Path, report_path: Path) -> None:
-    from tgpso.analysis.findings_doc import findings_section, sync_findings
+    from tgpso.analysis.report.findings_doc import findings_section, sync_findings
 
     try:
         doc = doc_path.read_text(encoding="utf-8")
