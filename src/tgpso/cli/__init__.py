@@ -22,15 +22,32 @@ COMMANDS = (
 )
 
 
+DESCRIPTION = ("Terrain-aware gait optimisation for a hexapod robot in MuJoCo: evaluate, "
+               "optimise and compare gaits on rigid ground and deformable soil, and report.")
+EPILOG = "`tgpso COMMAND --help` describes a command and every one of its options."
+
+
+class _Formatter(argparse.HelpFormatter):
+    """argparse's layout, with the commands listed one a line under "commands" (no extra
+    header line naming them all, no extra indent)."""
+
+    def _format_action(self, action: argparse.Action) -> str:
+        if isinstance(action, argparse._SubParsersAction):
+            return "".join(self._format_action(a) for a in action._get_subactions())
+        return super()._format_action(action)
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # argparse's own errors: one line, exit 2
         raise UsageError(message)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="tgpso", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="tgpso", description=DESCRIPTION, epilog=EPILOG,
+                     formatter_class=_Formatter)
     parser.add_argument("--version", action="version", version=f"tgpso {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                                title="commands", metavar="COMMAND")
     for name in COMMANDS:
         importlib.import_module(f"tgpso.cli.{name}").register(sub)
     return parser
@@ -38,6 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv:  # no command: what there is to run, as `tgpso --help` shows it
+        print(build_parser().format_help(), end="", file=sys.stderr)
+        return 2
     video = argv[:1] == ["course"] and any(a.startswith("--video") for a in argv)
     if argv[:1] == ["render"] or video:  # MuJoCo fixes its GL backend when first imported
         from tgpso.cli.render import prepare_gl

@@ -10,13 +10,17 @@ from tgpso.provenance import versions
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bench", help="measure simulator throughput")
-    p.add_argument("--terrain", type=terrain_arg, default="rock")
+    p = sub.add_parser(
+        "bench", help="measure simulator throughput",
+        description="Measure simulation throughput: raw MuJoCo steps against the evaluator's, "
+        "with 1 and 2 threads, and on a deformable soil.")
+    p.add_argument("--terrain", type=terrain_arg, default="rock",
+                   help="preset or .toml file to walk on (default rock)")
     p.add_argument("--soil", type=terrain_arg, default="dry-sand",
                    help="deformable soil for soil_eval_steps_per_s_1 (default dry-sand)")
     p.add_argument("--gaits", type=int, default=20, help="batch size (default 20)")
     p.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     add_sim_options(p)
     p.set_defaults(handler=run)
 

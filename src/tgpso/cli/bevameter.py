@@ -13,7 +13,11 @@ _DEFAULTS = BevameterSettings()
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bevameter", help="virtual bevameter: plate sinkage and shear on a soil")
+    p = sub.add_parser(
+        "bevameter", help="virtual bevameter: plate sinkage and shear on a soil",
+        description="Press a plate into a deformable soil, unload and reload it, and shear it, "
+        "in simulation; compare the sinkage and shear stress with Bekker's and Janosi's "
+        "formulas.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="a bekker-wong soil: preset (see `tgpso terrains`) or .toml file")
     p.add_argument("--plate-radius", type=float, default=_DEFAULTS.plate_radius_m, metavar="M",

@@ -22,7 +22,11 @@ from tgpso.terrain.thresholds import thresholds_to_dict, write_thresholds
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("calibrate", help="set sinkage thresholds from the reference terrains")
+    p = sub.add_parser(
+        "calibrate", help="set sinkage thresholds from the reference terrains",
+        description="Walk the fixed gait on a rock, a sand and a clay reference terrain and set "
+        "the sinkage thresholds between their classes; optionally survey the search box for "
+        "the reward's normalisation constants and the thresholds' accuracy.")
     p.add_argument("--out", type=Path, help="write the thresholds to this JSON file "
                    "(use it with --thresholds FILE)")
     p.add_argument("--survey", type=int, default=0, metavar="N",
@@ -34,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="the terrain standing for each class, in that order (default "
                         "rock,sand,clay; e.g. rock,dry-sand,wet-loam for soils)")
     p.add_argument("--workers", type=int, default=2, help="rollout threads (default 2)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     add_sim_options(p)
     p.set_defaults(handler=run)
 

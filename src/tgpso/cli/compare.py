@@ -19,7 +19,10 @@ from tgpso.experiments.config import algorithm_names
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("compare", help="compare optimizers over terrains and seeds")
+    p = sub.add_parser(
+        "compare", help="compare optimizers over terrains and seeds",
+        description="Run every algorithm on every terrain for each seed at one evaluation "
+        "budget, then write the tables, statistics, figures and report of the grid.")
     p.add_argument("--terrains", default="rock,sand,clay", help="comma-separated presets/.toml")
     p.add_argument("--algorithms", default="fixed,pso,gwo,ngo,tgpso",
                    help=f"comma-separated, from: {', '.join(algorithm_names())}")
@@ -28,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--iterations", type=int, default=30,
                    help="budget = particles x iterations evaluations for every method")
     p.add_argument("--out", type=Path, required=True, help="output folder")
-    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--no-figures", action="store_true", help="write no figures")
     add_executor_options(p)
     add_sim_options(p)
     p.set_defaults(handler=run)

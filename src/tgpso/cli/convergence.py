@@ -20,8 +20,11 @@ HEADER = ("metric", *(f"{h} max / median" for h in HALVINGS), "order p median",
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("convergence", help="time-step convergence of the metrics of walking "
-                       "gaits (dt, dt/2, dt/4 and 2 dt)")
+    p = sub.add_parser(
+        "convergence", help="time-step convergence of the metrics of walking gaits",
+        description="Walk a Latin-hypercube sample of walking gaits at dt, dt/2, dt/4 and 2 dt "
+        "and report how much each metric changes per halving of the time step, against "
+        "targets.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="preset name (see `tgpso terrains`) or a terrain .toml file")
     p.add_argument("--gaits", type=int, default=20, metavar="N",

@@ -20,7 +20,10 @@ VIDEO_CAMERA = "follow"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("course", help="walk a course of mixed ground, sensing and adapting")
+    p = sub.add_parser(
+        "course", help="walk a course of mixed ground, sensing and adapting",
+        description="Walk a course of ground patches with a gait table, sensing the ground's "
+        "class from the robot's sensors and switching gaits; print or write what happened.")
     p.add_argument("--course", required=True, metavar="SPEC|FILE.toml",
                    help="inline TERRAIN:LENGTH_M,...[@START_M] (e.g. rock:4,dry-sand:4,"
                         "wet-loam:4) or a course .toml file")

@@ -32,7 +32,10 @@ _TABLE_ROWS = (
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("evaluate", help="simulate one gait on one terrain and score it")
+    p = sub.add_parser(
+        "evaluate", help="simulate one gait on one terrain and score it",
+        description="Walk one gait (step length, height, frequency) on one terrain and print "
+        "its metrics, constraint violations, detected terrain class and reward.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="preset name (see `tgpso terrains`) or a terrain .toml file")
     p.add_argument("--gait", required=True, metavar="L,H,f",

@@ -10,7 +10,10 @@ from tgpso.model.scene import PhysicsSettings, build_scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("model", help="write the MJCF scene of the robot on a terrain")
+    p = sub.add_parser(
+        "model", help="write the MJCF scene of the robot on a terrain",
+        description="Write the MuJoCo scene (robot, ground, lights) of a terrain as an MJCF "
+        "file, to open in MuJoCo's viewer.")
     p.add_argument("--terrain", required=True, type=terrain_arg, help="preset or .toml file")
     p.add_argument("--out", required=True, type=Path, help="output .xml path")
     p.add_argument("--dt", type=float, default=0.001, help="physics time step (s)")

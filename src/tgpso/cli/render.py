@@ -37,8 +37,11 @@ def prepare_gl() -> None:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("render", help="render the robot walking to .mp4, .gif or .png "
-                                      "(offscreen, no display needed)")
+    p = sub.add_parser(
+        "render", help="render the robot walking to .mp4, .gif or .png",
+        description="Render the robot walking, offscreen (no display needed), to an .mp4 or "
+        ".gif clip or a .png strip of frames: a given gait on a terrain, an optimize run's "
+        "best, or a comparison's methods side by side.")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--run", type=Path, metavar="DIR", help="the best gait of an optimize run")
     src.add_argument("--compare", type=Path, metavar="DIR",

@@ -10,7 +10,10 @@ from tgpso.cli.common import UsageError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("report", help="recompute a results folder's tables, figures and report")
+    p = sub.add_parser(
+        "report", help="recompute a results folder's tables, figures and report",
+        description="Recompute every table, figure and sentence of a compare or reproduce "
+        "results folder's report from its data alone.")
     p.add_argument("results", type=Path, metavar="RESULTS_DIR",
                    help="a folder written by tgpso reproduce or compare (holding data/)")
     p.add_argument("--out", type=Path, default=None,

@@ -19,7 +19,10 @@ from tgpso.experiments.reproduce import PAPER_TERRAINS, STUDY_ALGORITHMS, reprod
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("reproduce", help="reproduce the paper's Tables 2-3 and figures")
+    p = sub.add_parser(
+        "reproduce", help="reproduce the paper's Tables 2-3 and figures",
+        description="Run the paper's experiment (its methods on rock, sand and clay, with "
+        "seeds) and write its Tables 2-3, statistics, figures and report.")
     p.add_argument("--quick", action="store_true",
                    help="7 seeds x 5 particles x 8 iterations instead of 10 seeds x 20 "
                         "particles x 30 iterations (9 methods; see experiments/reproduce.py)")

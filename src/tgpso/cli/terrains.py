@@ -16,8 +16,11 @@ from tgpso.ground import (
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("terrains", help="list terrain presets")
-    p.add_argument("--json", action="store_true")
+    p = sub.add_parser(
+        "terrains", help="list terrain presets",
+        description="List the terrain presets (Table 1 grounds and deformable soils) with their "
+        "parameters, and the keys a user terrain .toml file takes.")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(handler=run)
 
 
