@@ -4,10 +4,15 @@ negative numbers as values, unwritable outputs refused before any work, flags na
 from __future__ import annotations
 
 import argparse
+import errno
+import os
+import time
+from pathlib import Path
 
 import pytest
 
-from tgpso.cli import COMMANDS, build_parser, main
+from tgpso.cli import COMMANDS, UsageError, build_parser, main
+from tgpso.cli.outputs import check_out_file, check_out_folder
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
@@ -60,3 +65,103 @@ def test_every_command_and_flag_has_help() -> None:
         assert parser.description and len(parser.description) > 20, name
         for action in parser._actions:
             assert action.help and action.help != argparse.SUPPRESS, (name, action.dest)
+
+
+# Every command that writes, with the flag naming its output; "{out}" is where it goes.
+WRITERS = [
+    ("model", ["model", "--terrain", "rock", "--out", "{out}.xml"], "--out"),
+    ("calibrate", ["calibrate", "--out", "{out}.json"], "--out"),
+    ("optimize", ["optimize", "--terrain", "rock", "--out", "{out}"], "--out"),
+    ("compare", ["compare", "--out", "{out}"], "--out"),
+    ("reproduce", ["reproduce", "--quick", "--out", "{out}"], "--out"),
+    ("bevameter", ["bevameter", "--terrain", "dry-sand", "--plot", "{out}.png"], "--plot"),
+    ("course --plot", ["course", "--course", "rock:1", "--plot", "{out}.png"], "--plot"),
+    ("course --video", ["course", "--course", "rock:1", "--video", "{out}.mp4"], "--video"),
+    ("render", ["render", "--terrain", "rock", "--out", "{out}.png"], "--out"),
+    ("landscape", ["landscape", "--terrain", "rock", "--out", "{out}"], "--out"),
+    ("convergence", ["convergence", "--terrain", "rock", "--out", "{out}.json"], "--out"),
+    ("sensitivity", ["sensitivity", "--terrain", "dry-sand", "--gait", "0.1,0.05,1",
+                     "--out", "{out}"], "--out"),
+]
+
+
+@pytest.mark.parametrize("argv, flag", [w[1:] for w in WRITERS], ids=[w[0] for w in WRITERS])
+def test_an_output_under_a_file_is_refused_before_any_work(
+        argv: list[str], flag: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    a_file = tmp_path / "notes.md"
+    a_file.write_text("not a folder\n")
+    start = time.perf_counter()
+    code, out, err = run(capsys, *(a.format(out=a_file / "x") for a in argv))
+    line = one_line_error(code, err)
+    assert line.startswith(f"tgpso: error: {flag}: ") and "is a file, not a folder" in line
+    assert out == "" and time.perf_counter() - start < 5  # refused, not simulated first
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.md"]
+
+
+FOLDER_WRITERS = [w for w in WRITERS if "{out}" in w[1]]  # --out DIR, not --out FILE.ext
+
+
+@pytest.mark.parametrize("argv", [w[1] for w in FOLDER_WRITERS],
+                         ids=[w[0] for w in FOLDER_WRITERS])
+def test_a_folder_output_that_is_a_file_is_refused(
+        argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    a_file = tmp_path / "notes"
+    a_file.write_text("not a folder\n")
+    code, _, err = run(capsys, *(a.replace("{out}", str(a_file)) for a in argv))
+    assert one_line_error(code, err) == f"tgpso: error: --out: {a_file} exists and is not a folder"
+    assert a_file.read_text() == "not a folder\n"
+
+
+def test_the_report_output_is_checked_too(tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    results = tmp_path / "results"
+    results.mkdir()
+    (results / "compare.json").write_text("{}")
+    (tmp_path / "notes.md").write_text("")
+    code, _, err = run(capsys, "report", str(results), "--out", str(tmp_path / "notes.md"))
+    assert "--out: " in one_line_error(code, err)
+
+
+def test_an_unwritable_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    # (root may write anywhere, so the permission test asks os.access what it would say)
+    import tgpso.cli.outputs as outputs
+
+    monkeypatch.setattr(outputs.os, "access", lambda path, mode: Path(path) != tmp_path)
+    code, _, err = run(capsys, "compare", "--out", str(tmp_path / "grid"))
+    assert one_line_error(code, err).endswith(f"folder {tmp_path} is not writable")
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="needs an unprivileged user")
+def test_a_read_only_folder_is_refused(tmp_path: Path,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    tmp_path.chmod(0o555)
+    try:
+        code, _, err = run(capsys, "model", "--terrain", "rock", "--out", str(tmp_path / "a.xml"))
+    finally:
+        tmp_path.chmod(0o755)
+    assert "not writable" in one_line_error(code, err)
+
+
+def test_outputs_that_can_be_made_pass(tmp_path: Path) -> None:
+    check_out_folder(tmp_path / "new" / "deeper", "--out")
+    check_out_folder(tmp_path, "--out")
+    check_out_file(tmp_path / "new" / "a.png", "--plot")
+    check_out_file(tmp_path / "a.json", "--out", suffixes=(".json",), make_parents=False)
+    with pytest.raises(UsageError, match=r"folder .*new does not exist"):
+        check_out_file(tmp_path / "new" / "a.json", "--out", make_parents=False)
+    with pytest.raises(UsageError, match="is a folder; give a file name"):
+        check_out_file(tmp_path, "--out")
+
+
+def test_an_os_error_while_writing_is_one_line(capsys: pytest.CaptureFixture[str],
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    import tgpso.cli.terrains as terrains
+
+    def full_disk(args: argparse.Namespace) -> int:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), "out/thresholds.json")
+
+    monkeypatch.setattr(terrains, "run", full_disk)
+    code, _, err = run(capsys, "terrains")
+    assert code == 1 and "Traceback" not in err
+    assert err == f"tgpso: error: out/thresholds.json: {os.strerror(errno.ENOSPC)}\n"

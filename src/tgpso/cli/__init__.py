@@ -75,6 +75,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader (e.g. `head`) left: stop quietly
         sys.stdout = open(os.devnull, "w")
         return 0
+    except OSError as exc:  # a disk full or a folder removed while writing: one line too
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"tgpso: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -6,7 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tgpso.cli.common import UsageError, dumps, terrain_arg
+from tgpso.cli.common import dumps, terrain_arg
+from tgpso.cli.outputs import check_out_file
 from tgpso.tasks.bevameter import BevameterSettings, run_bevameter
 
 _DEFAULTS = BevameterSettings()
@@ -34,8 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.plot is not None and args.plot.suffix.lower() != ".png":
-        raise UsageError(f"--plot: {args.plot} must end in .png")
+    check_out_file(args.plot, "--plot", suffixes=(".png",))
     settings = BevameterSettings(plate_radius_m=args.plate_radius, load_n=args.load,
                                  shear_displacement_m=args.shear_displacement)
     result = run_bevameter(args.terrain, settings)

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.outputs import check_out_file
 from tgpso.experiments.timestep_convergence import HALVINGS, METRICS
 from tgpso.experiments.timestep_convergence_run import STEPS, ConvergenceConfig, run_convergence
 from tgpso.model.scene import PhysicsSettings
@@ -45,8 +46,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--gaits must be >= 1, got {args.gaits}")
     if args.workers < 1:
         raise UsageError(f"--workers must be >= 1, got {args.workers}")
-    if args.out is not None and not args.out.parent.is_dir():
-        raise UsageError(f"--out: no directory {args.out.parent}")
+    check_out_file(args.out, "--out", make_parents=False)
     config = ConvergenceConfig(args.gaits, args.seed, evaluator_settings(args))
     from tgpso.cli.progress import overall_bar
 

@@ -122,9 +122,10 @@ def _check_args(args: argparse.Namespace) -> None:
 
         width, height = parse_size(args.video_size)
         RenderSettings(width_px=width, height_px=height, fps=args.video_fps)  # checks, one line
-    for flag, path in (("--plot", args.plot), ("--video", args.video)):
-        if path is not None and not Path(path).parent.resolve().is_dir():
-            raise UsageError(f"{flag}: folder {Path(path).parent} does not exist")
+    from tgpso.cli.outputs import check_out_file
+
+    check_out_file(args.plot, "--plot", make_parents=False)
+    check_out_file(args.video, "--video", make_parents=False)
 
 
 def run(args: argparse.Namespace) -> int:

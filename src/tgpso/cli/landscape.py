@@ -16,6 +16,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.outputs import check_out_folder
 from tgpso.experiments.landscape import DEFAULT_GRID, LandscapeConfig, run_landscape
 
 _JSON_KEYS = ("terrain", "grid_shape", "evaluations", "best", "best_grid", "polish_gain",
@@ -65,6 +66,7 @@ def parse_grid(text: str) -> tuple[int, int, int]:
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
+    check_out_folder(args.out, "--out")
     config = LandscapeConfig(terrain=args.terrain, grid=parse_grid(args.grid),
                              evaluator=evaluator_settings(args),
                              polish_starts=args.polish_starts,

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import UsageError, terrain_arg
+from tgpso.cli.outputs import check_out_file
 from tgpso.model.scene import PhysicsSettings, build_scene
 
 
@@ -21,9 +22,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_out_file(args.out, "--out")
     scene = build_scene(args.terrain, physics=PhysicsSettings(timestep_s=args.dt))
-    if args.out.is_dir():
-        raise UsageError(f"--out: {args.out} is a directory; give a file name")
     try:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(scene.xml)

@@ -12,6 +12,7 @@ from tgpso.cli.common import (
     dumps,
     evaluator_settings,
 )
+from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.config import RunConfig
 from tgpso.experiments.executors import make_executor
@@ -42,6 +43,7 @@ def gait_config(args: argparse.Namespace) -> RunConfig:
 def run_gait(args: argparse.Namespace) -> int:
     if args.out is None:
         raise UsageError("--out DIR is required to optimise a gait (it holds the run's files)")
+    check_out_folder(args.out, "--out")
     check_workers(args)
     config = gait_config(args)
     executor = make_executor(args.executor, config.terrain, config.evaluator, args.workers,

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_floats
+from tgpso.cli.outputs import check_out_file
 from tgpso.render.settings import CAMERAS, RenderSettings, output_format, parse_size
 
 __all__ = ["prepare_gl", "register", "run"]
@@ -125,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.render.encode import check_writer
 
     settings, _ = _settings(args)
+    check_out_file(args.out, "--out")
     try:
         check_writer(args.out)
     except MissingDependencyError as exc:

@@ -12,6 +12,7 @@ from tgpso.cli.common import (
     check_workers,
     evaluator_settings,
 )
+from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import parse_list
 from tgpso.experiments.config import algorithm_names
@@ -43,6 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
+    check_out_folder(args.out, "--out")
     terrains = parse_list(args.terrains, "terrains")
     algorithms = (parse_list(args.algorithms, "algorithms", algorithm_names())
                   if args.algorithms else None)

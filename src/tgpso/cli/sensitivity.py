@@ -18,6 +18,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     parse_floats,
 )
+from tgpso.cli.outputs import check_out_folder
 from tgpso.experiments.sensitivity import PARAMETERS, parse_parameters, soil_of, text_table
 from tgpso.experiments.sensitivity_run import (
     DEFAULT_BUDGET,
@@ -105,8 +106,7 @@ def run(args: argparse.Namespace) -> int:
     parameters = parse_parameters(args.parameters)
     if args.budget < 0:
         raise UsageError(f"--budget must be >= 0, got {args.budget}")
-    if args.out is not None and args.out.exists() and not args.out.is_dir():
-        raise UsageError(f"--out: {args.out} exists and is not a folder")
+    check_out_folder(args.out, "--out")
     if args.landscape is not None:
         nominal = nominal_from_landscape(args.landscape, soil, settings)
     else:
