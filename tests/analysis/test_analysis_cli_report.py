@@ -28,8 +28,8 @@ def test_report_regenerates_every_file(make_compare: Callable[..., Path], tmp_pa
 
 
 @pytest.mark.parametrize("make_input, message", [
-    (lambda p: p / "missing", "missing results folder"),
-    (lambda p: p, "compare.json: missing file"),
+    (lambda p: p / "missing", "does not exist; report takes a folder written by tgpso compare"),
+    (lambda p: p, "is not a results folder; report takes a folder written by tgpso compare"),
 ])
 def test_bad_input_exits_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                          make_input: Callable[[Path], Path],

@@ -165,3 +165,24 @@ def test_an_os_error_while_writing_is_one_line(capsys: pytest.CaptureFixture[str
     code, _, err = run(capsys, "terrains")
     assert code == 1 and "Traceback" not in err
     assert err == f"tgpso: error: out/thresholds.json: {os.strerror(errno.ENOSPC)}\n"
+
+
+@pytest.mark.parametrize("files, kind", [
+    (("config.json", "evaluations.csv", "checkpoint.json", "result.json"),
+     "is an optimize run folder (from tgpso optimize)"),
+    (("config.json", "evaluations.csv.gz", "landscape.json"),
+     "is a landscape folder (from tgpso landscape)"),
+    (("rock/landscape.json",), "is a folder of landscape folders (from tgpso landscape)"),
+    (("sensitivity.json", "README.md"), "is a sensitivity folder (from tgpso sensitivity)"),
+    (("notes.txt",), "is not a results folder"),
+])
+def test_report_says_what_the_folder_is_and_what_it_takes(
+        files: tuple[str, ...], kind: str, tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    for name in files:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text("{}")
+    code, _, err = run(capsys, "report", str(tmp_path))
+    assert one_line_error(code, err) == (
+        f"tgpso: error: RESULTS_DIR: {tmp_path} {kind}; report takes a folder written by "
+        "tgpso compare or reproduce (with compare.json)")

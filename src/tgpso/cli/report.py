@@ -7,6 +7,9 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import UsageError
+from tgpso.cli.outputs import check_out_folder
+
+TAKES = "report takes a folder written by tgpso compare or reproduce (with compare.json)"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,13 +28,47 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.analysis import write_report
     from tgpso.optim import MissingDependencyError
 
+    _refuse_other_folders(args.results)
     _refuse_unfinished(args.results)
+    check_out_folder(args.results if args.out is None else args.out, "--out")
     try:
         written = write_report(args.results, args.out)
     except MissingDependencyError as exc:
         raise UsageError(str(exc)) from None
     print(f"report: {written['report']}")
     return 0
+
+
+def folder_kind(root: Path) -> str | None:
+    """What kind of results folder ``root`` is, as a phrase ("a landscape folder (from tgpso
+    landscape)"), from the files that kind always writes; None if none of them is there."""
+    def has(*names: str) -> bool:
+        return any((root / n).is_file() for n in names)
+
+    if has("compare.json"):
+        return "a comparison folder (from tgpso compare or reproduce)"
+    if has("landscape.json", "evaluations.csv.gz"):
+        return "a landscape folder (from tgpso landscape)"
+    if has("result.json", "checkpoint.json") and has("config.json"):
+        return "an optimize run folder (from tgpso optimize)"
+    if has("sensitivity.json"):
+        return "a sensitivity folder (from tgpso sensitivity)"
+    if root.is_dir() and any((d / "landscape.json").is_file() for d in root.iterdir()):
+        return "a folder of landscape folders (from tgpso landscape)"
+    return None
+
+
+def _refuse_other_folders(root: Path) -> None:
+    """Only a comparison has a report: name what ``root`` is instead, and what report takes."""
+    if not root.exists():
+        raise UsageError(f"RESULTS_DIR: {root} does not exist; {TAKES}")
+    if not root.is_dir():
+        raise UsageError(f"RESULTS_DIR: {root} is a file, not a folder; {TAKES}")
+    kind = folder_kind(root)
+    if kind is None:
+        raise UsageError(f"RESULTS_DIR: {root} is not a results folder; {TAKES}")
+    if not kind.startswith("a comparison"):
+        raise UsageError(f"RESULTS_DIR: {root} is {kind}; {TAKES}")
 
 
 def _refuse_unfinished(root: Path) -> None:
