@@ -186,3 +186,70 @@ def test_report_says_what_the_folder_is_and_what_it_takes(
     assert one_line_error(code, err) == (
         f"tgpso: error: RESULTS_DIR: {tmp_path} {kind}; report takes a folder written by "
         "tgpso compare or reproduce (with compare.json)")
+
+
+@pytest.mark.parametrize("command", [
+    ["evaluate", "--terrain", "rock"],
+    ["render", "--terrain", "rock", "--out", "walk.png"],
+    ["sensitivity", "--terrain", "dry-sand"],
+])
+def test_a_negative_gait_is_a_value_refused_by_its_bound(
+        command: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, *command, "--gait", "-0.1,0.07,1")
+    assert one_line_error(code, err) == (
+        "tgpso: error: --gait: step_length_m=-0.1 outside the allowed range [0, 0.3]")
+
+
+def test_a_missing_gait_value_is_still_missing(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, "evaluate", "--terrain", "rock", "--gait", "--json")
+    assert "argument --gait: expected one argument" in one_line_error(code, err)
+
+
+# (argv, the error's start): each names the flag typed, never a setting's field alone
+FLAG_ERRORS = [
+    (["optimize", "--terrain", "rock", "--particles", "-3", "--out", "{tmp}"],
+     "--particles must be >= 1, got -3"),
+    (["optimize", "--terrain", "rock", "--population", "0", "--out", "{tmp}"],
+     "--population must be >= 1, got 0"),
+    (["optimize", "--terrain", "rock", "--iterations", "0", "--out", "{tmp}"],
+     "--iterations must be >= 1"),
+    (["optimize", "--terrain", "rock", "--population", "10", "--budget", "5", "--out", "{tmp}"],
+     "--budget: budget (5) must be at least the population (10)"),
+    (["optimize", "--terrain", "rock", "--algorithm", "gwo", "--particles", "2", "--out",
+      "{tmp}"], "--particles: population must be at least 3"),
+    (["optimize", "--terrain", "rock", "--seed", "-1", "--out", "{tmp}"], "--seed must be >= 0"),
+    (["optimize", "--terrain", "rock", "--dt", "0", "--out", "{tmp}"], "--dt: timestep_s=0"),
+    (["optimize", "--terrain", "rock", "--walk-s", "-1", "--out", "{tmp}"], "--walk-s: "),
+    (["optimize", "--objective", "sphere", "--dim", "2", "--budget", "0"], "--budget: "),
+    (["optimize", "--objective", "sphere", "--dim", "2", "--population", "0"], "--population: "),
+    (["compare", "--iterations", "0", "--out", "{tmp}"], "--iterations must be >= 1, got 0"),
+    (["reproduce", "--seeds", "0", "--out", "{tmp}"], "--seeds must be >= 1, got 0"),
+    (["reproduce", "--terrains", "rock,lava", "--out", "{tmp}"], "--terrains: unknown terrain"),
+    (["landscape", "--terrain", "rock", "--grid", "1,2,2", "--out", "{tmp}"],
+     "--grid: every axis needs at least 2 points"),
+    (["landscape", "--terrain", "rock", "--polish-evals", "0", "--out", "{tmp}"],
+     "--polish-evals must be >= 1"),
+    (["render", "--terrain", "rock", "--out", "w.png", "--fps", "0"], "--fps: fps must be"),
+    (["render", "--terrain", "rock", "--out", "w.png", "--strip", "0"], "--strip: "),
+    (["render", "--terrain", "rock", "--out", "w.png", "--size", "8x8"], "--size: width"),
+    (["render", "--terrain", "rock", "--out", "w.png", "--antialias", "3"], "--antialias: "),
+    (["render", "--terrain", "rock", "--out", "w.png", "--workers", "0"], "--workers: "),
+    (["course", "--course", "rock:1", "--video", "w.mp4", "--video-fps", "0"], "--video-fps: "),
+    (["course", "--course", "rock:1", "--dt", "0"], "--dt: "),
+    (["bevameter", "--terrain", "dry-sand", "--load", "-1"], "--load: load must be > 0 N"),
+    (["bevameter", "--terrain", "dry-sand", "--plate-radius", "0"], "--plate-radius: "),
+    (["bench", "--repeats", "0"], "--repeats must be >= 1, got 0"),
+    (["calibrate", "--survey", "-5"], "--survey must be >= 0, got -5"),
+    (["calibrate", "--workers", "0"], "--workers must be >= 1, got 0"),
+    (["convergence", "--terrain", "rock", "--seed", "-1"], "--seed must be >= 0, got -1"),
+    (["model", "--terrain", "rock", "--out", "{tmp}.xml", "--dt", "1"], "--dt: "),
+]
+
+
+@pytest.mark.parametrize("argv, start", FLAG_ERRORS, ids=[" ".join(a[:1] + a[-2:])
+                                                          for a, _ in FLAG_ERRORS])
+def test_errors_name_the_flag_typed(argv: list[str], start: str, tmp_path: Path,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, *(a.replace("{tmp}", str(tmp_path / "out")) for a in argv))
+    assert one_line_error(code, err).startswith(f"tgpso: error: {start}")
+    assert not (tmp_path / "out").exists()

@@ -7,9 +7,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from tgpso import __version__
 from tgpso.cli.common import UsageError
@@ -38,6 +39,12 @@ class _Formatter(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # A value that starts with a minus and a digit (`--gait -0.1,0.07,1`) is a value, not
+        # an unknown option: argparse's own test accepts single numbers only.
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
+
     def error(self, message: str) -> NoReturn:  # argparse's own errors: one line, exit 2
         raise UsageError(message)
 

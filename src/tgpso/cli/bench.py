@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.flags import at_least
 from tgpso.experiments.throughput import run_benchmark
 from tgpso.provenance import versions
 
@@ -26,8 +27,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.gaits < 1 or args.repeats < 1:
-        raise ValueError("bench: --gaits and --repeats must be >= 1")
+    at_least(args.gaits, 1, "--gaits")
+    at_least(args.repeats, 1, "--repeats")
     if args.soil.uses_rigid_contact:
         raise ValueError(f"bench: --soil {args.soil.name} is not a deformable soil")
     figures = run_benchmark(args.terrain, args.gaits, (1, 2), args.repeats,

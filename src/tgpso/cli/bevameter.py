@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import dumps, terrain_arg
+from tgpso.cli.flags import from_flags
 from tgpso.cli.outputs import check_out_file
 from tgpso.tasks.bevameter import BevameterSettings, run_bevameter
 
@@ -36,8 +37,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_out_file(args.plot, "--plot", suffixes=(".png",))
-    settings = BevameterSettings(plate_radius_m=args.plate_radius, load_n=args.load,
-                                 shear_displacement_m=args.shear_displacement)
+    from tgpso.model.bevameter import build_bevameter
+
+    def plate(plate_radius_m: float = _DEFAULTS.plate_radius_m) -> object:
+        return build_bevameter(args.terrain, plate_radius_m)  # compiles in milliseconds
+
+    from_flags(plate, {"plate_radius_m": "--plate-radius"}, plate_radius_m=args.plate_radius)
+    settings = from_flags(BevameterSettings, {"plate_radius_m": "--plate-radius",
+                                              "load_n": "--load",
+                                              "shear_displacement_m": "--shear-displacement"},
+                          plate_radius_m=args.plate_radius, load_n=args.load,
+                          shear_displacement_m=args.shear_displacement)
     result = run_bevameter(args.terrain, settings)
     record = result.to_dict()
     if args.plot is not None:

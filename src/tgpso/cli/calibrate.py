@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings
+from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_file
 from tgpso.experiments.calibration import (
     calibrate_thresholds,
@@ -45,8 +46,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.survey < 0 or args.workers < 1:
-        raise UsageError("calibrate: --survey must be >= 0 and --workers >= 1")
+    at_least(args.survey, 0, "--survey")
+    at_least(args.workers, 1, "--workers")
+    at_least(args.seed, 0, "--seed")
     # .json: the only thresholds file --thresholds reads; its folder must exist (no mkdir)
     check_out_file(args.out, "--out", suffixes=(".json",), make_parents=False)
     settings = evaluator_settings(args)

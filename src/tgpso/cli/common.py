@@ -26,6 +26,18 @@ def parse_floats(text: str, count: int, what: str) -> tuple[float, ...]:
     return values
 
 
+def parse_gait(text: str, flag: str = "--gait") -> Any:
+    """``L,H,f`` -> GaitParams inside the search box, or UsageError naming ``flag`` and the
+    bound it crosses."""
+    from tgpso.gait.params import GaitParams
+
+    values = parse_floats(text, 3, f"{flag} L,H,f")
+    try:
+        return GaitParams.from_tuple(values)
+    except ValueError as exc:
+        raise UsageError(f"{flag}: {str(exc).removeprefix('gait: ')}") from None
+
+
 def dumps(obj: Any) -> str:
     """JSON text of ``obj`` with NumPy values converted and non-finite floats as null."""
     from tgpso.experiments.records import to_jsonable
@@ -88,6 +100,9 @@ def thresholds_from_arg(source: str) -> Any:
 
 def evaluator_settings(args: argparse.Namespace) -> Any:
     """EvaluatorSettings from the shared simulation options (ValueError -> exit 2)."""
+    from tgpso.cli.flags import check_sim_flags
+
+    check_sim_flags(args)
     from tgpso.metrics.summary import MetricsSettings
     from tgpso.model.scene import PhysicsSettings
     from tgpso.tasks import EvaluatorSettings

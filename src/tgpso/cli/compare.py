@@ -13,6 +13,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import CompareConfig, parse_list, run_comparison
@@ -41,8 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
     check_out_folder(args.out, "--out")
-    if args.seeds < 1 or args.particles < 1 or args.iterations < 1:
-        raise UsageError("--seeds, --particles and --iterations must be >= 1")
+    for flag, value in (("--seeds", args.seeds), ("--particles", args.particles),
+                        ("--iterations", args.iterations)):
+        at_least(value, 1, flag)
     try:
         terrains = tuple(terrain_arg(t) for t in parse_list(args.terrains, "terrains"))
     except argparse.ArgumentTypeError as exc:

@@ -8,7 +8,8 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_file
 from tgpso.experiments.timestep_convergence import HALVINGS, METRICS
 from tgpso.experiments.timestep_convergence_run import STEPS, ConvergenceConfig, run_convergence
@@ -42,10 +43,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.gaits < 1:
-        raise UsageError(f"--gaits must be >= 1, got {args.gaits}")
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    at_least(args.gaits, 1, "--gaits")
+    at_least(args.seed, 0, "--seed")
+    at_least(args.workers, 1, "--workers")
     check_out_file(args.out, "--out", make_parents=False)
     config = ConvergenceConfig(args.gaits, args.seed, evaluator_settings(args))
     from tgpso.cli.progress import overall_bar

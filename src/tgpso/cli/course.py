@@ -118,10 +118,13 @@ def _check_args(args: argparse.Namespace) -> None:
                                                                           ".png"):
         raise UsageError(f"--video: cannot write {args.video!r}; use .mp4, .gif or .png")
     if args.video is not None:
+        from tgpso.cli.flags import from_flags
         from tgpso.render.settings import RenderSettings, parse_size
 
         width, height = parse_size(args.video_size)
-        RenderSettings(width_px=width, height_px=height, fps=args.video_fps)  # checks, one line
+        from_flags(RenderSettings, {"width_px": "--video-size", "height_px": "--video-size",
+                                    "fps": "--video-fps"},
+                   width_px=width, height_px=height, fps=args.video_fps)
     from tgpso.cli.outputs import check_out_file
 
     check_out_file(args.plot, "--plot", make_parents=False)
@@ -129,10 +132,10 @@ def _check_args(args: argparse.Namespace) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from tgpso.cli.flags import check_time_step
     from tgpso.control.adaptive import AdaptiveSettings
     from tgpso.control.gait_table import GaitTable
     from tgpso.ground.courses import parse_course
-    from tgpso.model.scene import PhysicsSettings
     from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
     from tgpso.tasks.course_records import comparison_row, course_record
 
@@ -141,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
     strategy, table = _table(args, course)
     adaptive = AdaptiveSettings(_thresholds(args.thresholds, course), sensing=args.sensing,
                                 confirm_landings=args.confirm)
-    settings = CourseSettings(physics=PhysicsSettings(timestep_s=args.dt),
+    settings = CourseSettings(physics=check_time_step(args.dt),
                               max_time_s=args.max_time_s)
     with course_simulator(course, settings, record_qpos=args.video is not None) as sim:
         if sim.settle_failure:

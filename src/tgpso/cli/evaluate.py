@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_floats, terrain_arg
-from tgpso.gait.params import GaitParams
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_gait, terrain_arg
 from tgpso.provenance import versions
 from tgpso.tasks import Evaluation, Evaluator
 
@@ -46,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    gait = GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f"))
+    gait = parse_gait(args.gait)
     settings = evaluator_settings(args)
     with Evaluator(args.terrain, settings, nthread=1) as evaluator:
         result = evaluator.evaluate_one(gait)

@@ -16,6 +16,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.experiments.landscape import DEFAULT_GRID, LandscapeConfig, run_landscape
 
@@ -61,12 +62,17 @@ def parse_grid(text: str) -> tuple[int, int, int]:
     if len(values) != 3:
         raise UsageError(f"--grid: expected 3 comma-separated whole numbers NL,NH,NF, got "
                          f"{text!r}")
+    if min(values) < 2:
+        raise UsageError(f"--grid: every axis needs at least 2 points (both ends of the box), "
+                         f"got {text!r}")
     return values[0], values[1], values[2]
 
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
     check_out_folder(args.out, "--out")
+    at_least(args.polish_starts, 0, "--polish-starts")
+    at_least(args.polish_evals, 1, "--polish-evals")
     config = LandscapeConfig(terrain=args.terrain, grid=parse_grid(args.grid),
                              evaluator=evaluator_settings(args),
                              polish_starts=args.polish_starts,

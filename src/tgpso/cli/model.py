@@ -6,8 +6,9 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import UsageError, terrain_arg
+from tgpso.cli.flags import check_time_step
 from tgpso.cli.outputs import check_out_file
-from tgpso.model.scene import PhysicsSettings, build_scene
+from tgpso.model.scene import build_scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -23,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_out_file(args.out, "--out")
-    scene = build_scene(args.terrain, physics=PhysicsSettings(timestep_s=args.dt))
+    scene = build_scene(args.terrain, physics=check_time_step(args.dt))
     try:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(scene.xml)

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from tgpso.cli.common import UsageError, dumps, terrain_arg
+from tgpso.cli.flags import at_least, from_flags
 from tgpso.cli.optimize_gait import add_gait_args, run_gait
 from tgpso.optim import (
     FUNCTIONS,
@@ -66,15 +67,16 @@ def run_test_function(args: argparse.Namespace) -> int:
     """``--objective FUNCTION --dim D``: minimise a benchmark function and report it."""
     if args.dim is None:
         raise UsageError("--dim is required with --objective")
-    if args.dim < 1:
-        raise UsageError(f"--dim must be a positive integer, got {args.dim}")
-    if args.seed < 0:
-        raise UsageError(f"--seed must be non-negative, got {args.seed}")
+    at_least(args.dim, 1, "--dim")
+    at_least(args.seed, 0, "--seed")
     function = get_function(args.objective)
     bounds = function.bounds(args.dim)
     try:
-        optimizer = make_optimizer(args.algorithm, bounds, population=args.population,
-                                   budget=args.budget, rng=np.random.default_rng(args.seed))
+        optimizer = from_flags(make_optimizer, {"population": "--population",
+                                                "budget": "--budget"},
+                               base={"name": args.algorithm, "bounds": bounds,
+                                     "rng": np.random.default_rng(args.seed)},
+                               population=args.population, budget=args.budget)
     except MissingDependencyError as exc:
         raise UsageError(str(exc)) from None
     result = minimize(optimizer, function)

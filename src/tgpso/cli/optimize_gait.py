@@ -12,11 +12,12 @@ from tgpso.cli.common import (
     dumps,
     evaluator_settings,
 )
+from tgpso.cli.flags import at_least, from_flags
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.config import RunConfig
 from tgpso.experiments.executors import make_executor
-from tgpso.experiments.runner import run_optimization
+from tgpso.experiments.runner import make_search, run_optimization
 
 
 def add_gait_args(p: argparse.ArgumentParser) -> None:
@@ -32,12 +33,28 @@ def add_gait_args(p: argparse.ArgumentParser) -> None:
 
 
 def gait_config(args: argparse.Namespace) -> RunConfig:
-    population = args.particles or args.population or 20
     if args.budget is not None and args.iterations is not None:
         raise UsageError("give --budget or --iterations, not both")
+    if None not in (args.particles, args.population) and args.particles != args.population:
+        raise UsageError("--particles and --population are one option: give one")
+    # the flag the user typed names the population in every message about it
+    size_flag = "--population" if args.population is not None else "--particles"
+    population = next((n for n in (args.particles, args.population) if n is not None), 20)
+    at_least(population, 1, size_flag)
+    if args.iterations is not None:
+        at_least(args.iterations, 1, "--iterations")
+    at_least(args.seed, 0, "--seed")
     budget = args.budget if args.budget is not None else population * (args.iterations or 30)
-    return RunConfig(terrain=args.terrain, algorithm=args.algorithm, seed=args.seed,
-                     population=population, budget=budget, evaluator=evaluator_settings(args))
+    fixed = {"terrain": args.terrain, "algorithm": args.algorithm, "seed": args.seed,
+             "evaluator": evaluator_settings(args)}
+
+    def searchable(population: int = 20, budget: int = 600) -> RunConfig:
+        config = RunConfig(**fixed, population=population, budget=budget)
+        make_search(config)  # the optimizer's own limits (GWO: population >= 3) too
+        return config
+
+    return from_flags(searchable, {"population": size_flag, "budget": "--budget"},
+                      population=population, budget=budget)
 
 
 def run_gait(args: argparse.Namespace) -> int:

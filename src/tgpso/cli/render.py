@@ -15,7 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_floats
+from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_gait
+from tgpso.cli.flags import from_flags
 from tgpso.cli.outputs import check_out_file
 from tgpso.render.settings import CAMERAS, RenderSettings, output_format, parse_size
 
@@ -24,6 +25,8 @@ __all__ = ["prepare_gl", "register", "run"]
 _GL_ERROR: list[str] = []
 _MAX_SECONDS = 120.0
 _DEFAULT_SIZE = {"single": "640x360", "tiled": "320x180"}
+_FLAGS = {"width_px": "--size", "height_px": "--size", "fps": "--fps", "camera": "--camera",
+          "strip_frames": "--strip", "workers": "--workers", "multisamples": "--antialias"}
 
 
 def prepare_gl() -> None:
@@ -77,17 +80,18 @@ def _settings(args: argparse.Namespace) -> tuple[RenderSettings, str]:
     fmt = output_format(args.out)
     size = parse_size(args.size or _DEFAULT_SIZE["tiled" if args.compare else "single"])
     antialias = args.antialias if args.antialias is not None else (4 if fmt == ".png" else 0)
-    settings = RenderSettings(width_px=size[0], height_px=size[1], fps=args.fps,
-                              camera=args.camera, force_arrows=not args.no_forces,
-                              caption=not args.no_caption, strip_frames=args.strip,
-                              workers=args.workers, multisamples=antialias)
+    settings = from_flags(RenderSettings, _FLAGS, base={"force_arrows": not args.no_forces,
+                                                        "caption": not args.no_caption},
+                          width_px=size[0], height_px=size[1], fps=args.fps,
+                          camera=args.camera, strip_frames=args.strip, workers=args.workers,
+                          multisamples=antialias)
     if not 0 < args.seconds <= _MAX_SECONDS:
         raise UsageError(f"--seconds must be in (0, {_MAX_SECONDS:g}], got {args.seconds:g}")
     return settings, fmt
 
 
 def _sources(args: argparse.Namespace) -> list[Any]:
-    from tgpso.gait.params import FIXED_GAIT, GaitParams
+    from tgpso.gait.params import FIXED_GAIT
     from tgpso.ground import resolve_terrain
     from tgpso.render.sources import GaitSource, compare_sources, run_source
 
@@ -115,8 +119,7 @@ def _sources(args: argparse.Namespace) -> list[Any]:
         return [run_source(args.run, override)]
     if override is None:
         raise UsageError("give --terrain (with an optional --gait), --run DIR or --compare DIR")
-    gait = (GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f")) if args.gait
-            else FIXED_GAIT)
+    gait = parse_gait(args.gait) if args.gait else FIXED_GAIT
     label = "fixed gait" if gait == FIXED_GAIT else "gait"
     return [GaitSource(label, override, gait, settings=settings)]
 

@@ -7,11 +7,14 @@ import csv
 from pathlib import Path
 
 from tgpso.cli.common import (
+    UsageError,
     add_executor_options,
     add_sim_options,
     check_workers,
     evaluator_settings,
+    terrain_arg,
 )
+from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import parse_list
@@ -45,7 +48,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
     check_out_folder(args.out, "--out")
+    if args.seeds is not None:
+        at_least(args.seeds, 1, "--seeds")
     terrains = parse_list(args.terrains, "terrains")
+    for name in terrains:  # named before the grid starts, as compare does
+        try:
+            terrain_arg(name)
+        except argparse.ArgumentTypeError as exc:
+            raise UsageError(f"--terrains: {exc}") from None
     algorithms = (parse_list(args.algorithms, "algorithms", algorithm_names())
                   if args.algorithms else None)
     settings = evaluator_settings(args)

@@ -16,7 +16,7 @@ from tgpso.cli.common import (
     add_sim_options,
     dumps,
     evaluator_settings,
-    parse_floats,
+    parse_gait,
 )
 from tgpso.cli.outputs import check_out_folder
 from tgpso.experiments.sensitivity import PARAMETERS, parse_parameters, soil_of, text_table
@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
     if args.landscape is not None:
         nominal = nominal_from_landscape(args.landscape, soil, settings)
     else:
-        gait = parse_floats(args.gait, 3, "--gait")
+        gait = parse_gait(args.gait).as_tuple()
         nominal = NominalOptimum(gait, DEFAULT_STEPS, {"given": list(gait)})  # type: ignore[arg-type]
     config = SensitivityConfig(terrain=soil, gait=nominal.gait, evaluator=settings,
                                budget=args.budget, parameters=parameters, steps=nominal.steps)
