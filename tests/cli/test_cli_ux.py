@@ -253,3 +253,63 @@ def test_errors_name_the_flag_typed(argv: list[str], start: str, tmp_path: Path,
     code, _, err = run(capsys, *(a.replace("{tmp}", str(tmp_path / "out")) for a in argv))
     assert one_line_error(code, err).startswith(f"tgpso: error: {start}")
     assert not (tmp_path / "out").exists()
+
+
+LONG = "terrains/a-very-long-user-ground.toml"
+
+
+def _starts(line: str, cells: list[str]) -> list[int]:
+    """Where each cell begins in ``line`` (searched left to right)."""
+    at, starts = 0, []
+    for cell in cells:
+        at = line.index(cell, at)
+        starts.append(at)
+        at += len(cell)
+    return starts
+
+
+def test_the_terrain_list_fits_a_long_name(capsys: pytest.CaptureFixture[str],
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    import tgpso.cli.terrains as terrains
+
+    presets = {LONG: terrains.TERRAIN_PRESETS["dry-sand"], "rock": terrains.TERRAIN_PRESETS["rock"]}
+    monkeypatch.setattr(terrains, "TERRAIN_PRESETS", presets)
+    code, out, _ = run(capsys, "terrains")
+    header, long_row, rock_row = out.splitlines()[1:4]
+    assert code == 0
+    assert _starts(header, ["name", "model", "class"]) == _starts(
+        long_row, [LONG, "bekker-wong", "sand"]) == _starts(rock_row, ["rock", "spring-damper",
+                                                                      "rock"])
+
+
+def test_the_table3_text_fits_long_names() -> None:
+    from tgpso.cli.reproduce import format_table3
+
+    row = {"step_length_m": "0.2", "step_height_m": "0.05", "step_frequency_hz": "1.5",
+           "reward": "0.9", "reward_iqr": "0.01", "paper_reward": ""}
+    rows = [{**row, "terrain": "clayey-soil", "algorithm": "tgpso-noreseed"},
+            {**row, "terrain": "rock", "algorithm": "pso"}]
+    header, first, second = format_table3(rows).splitlines()
+    assert _starts(header, ["terrain", "algorithm"]) == _starts(
+        first, ["clayey-soil", "tgpso-noreseed"]) == _starts(second, ["rock", "pso"])
+    assert len({len(header), len(first), len(second)}) == 1  # right-aligned numbers too
+
+
+def test_the_course_table_fits_a_long_patch_name() -> None:
+    from tgpso.cli.course import format_summary
+
+    segment = {"terrain_class": "sand", "detected": "sand", "detection_latency_cycles": 1,
+               "mean_reward": 0.5, "cot": 1.0, "mean_sinkage_m": 1e-3,
+               "estimated_sinkage_m": 1e-3, "estimator_error_m": 0.0}
+    record = {"course": {"spec": "x", "length_m": 8.0}, "strategy": "adaptive",
+              "sensing": "robot", "gait_table": {"source": "built-in"},
+              "thresholds": {"source": "soil"}, "time_s": 10.0, "distance_m": 8.0,
+              "finished": True, "fell": False, "cot": 1.0, "mean_reward": 0.5,
+              "classification_accuracy": 1.0, "wall_s": 1.0,
+              "segments": [{**segment, "terrain": LONG}, {**segment, "terrain": "rock"}]}
+    lines = format_summary(record).splitlines()
+    header = next(line for line in lines if "patch" in line)
+    rows = [line for line in lines if line.strip().startswith((LONG, "rock "))]
+    assert len(rows) == 2
+    assert _starts(header, ["patch", "class"]) == _starts(rows[0], [LONG, "sand"]) == _starts(
+        rows[1], ["rock", "sand"])

@@ -206,6 +206,7 @@ def _fmt(value: Any, spec: str) -> str:
 
 def format_summary(record: dict[str, Any]) -> str:
     """Readable text: headline, per-patch table, comparison table when present."""
+    wp = max([14, *(len(s["terrain"]) + 2 for s in record["segments"])])  # from the names
     lines = [
         f"course {record['course']['spec']} ({record['course']['length_m']:g} m), strategy "
         f"{record['strategy']}, sensing {record['sensing']}",
@@ -216,12 +217,12 @@ def format_summary(record: dict[str, Any]) -> str:
         f"{_fmt(record['cot'], '.3f')}, mean reward {_fmt(record['mean_reward'], '.3f')}, "
         f"classification accuracy {_fmt(record['classification_accuracy'], '.1%')}"
         f" ({_fmt(record['time_s'] / record['wall_s'], '.0f')}x real time)",
-        f"  {'patch':<14}{'class':<6}{'detected':<9}{'latency':>8}{'reward':>8}{'COT':>8}"
+        f"  {'patch':<{wp}}{'class':<6}{'detected':<9}{'latency':>8}{'reward':>8}{'COT':>8}"
         f"{'true sink mm':>13}{'est. mm':>10}{'err mm':>9}",
     ]
     for s in record["segments"]:
         lines.append(
-            f"  {s['terrain']:<14}{s['terrain_class'] or '-':<6}{s['detected'] or '-':<9}"
+            f"  {s['terrain']:<{wp}}{s['terrain_class'] or '-':<6}{s['detected'] or '-':<9}"
             f"{_fmt(s['detection_latency_cycles'], 'd'):>8}{_fmt(s['mean_reward'], '.3f'):>8}"
             f"{_fmt(s['cot'], '.3f'):>8}{_fmt(s['mean_sinkage_m'] * 1e3, '.4f'):>13}"
             f"{_fmt(s['estimated_sinkage_m'] * 1e3, '.4f'):>10}"

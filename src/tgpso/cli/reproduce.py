@@ -66,12 +66,20 @@ def run(args: argparse.Namespace) -> int:
                             address=args.address, resume=args.resume, progress=bar.report)
     with written["table3"].open(newline="") as fh:
         rows = list(csv.DictReader(fh))
-    print(f"{'terrain':<7} {'algorithm':<9} {'L m':>6} {'H m':>6} {'f Hz':>5} {'reward':>7} "
-          f"{'IQR':>6} {'paper':>6}")
-    for r in rows:
-        print(f"{r['terrain']:<7} {r['algorithm']:<9} {float(r['step_length_m']):>6.3f} "
-              f"{float(r['step_height_m']):>6.3f} {float(r['step_frequency_hz']):>5.2f} "
-              f"{float(r['reward']):>7.4f} {float(r['reward_iqr']):>6.4f} "
-              f"{r['paper_reward'] or '-':>6}")
+    print(format_table3(rows))
     print(f"report: {written['report']}")
     return 0
+
+
+def format_table3(rows: list[dict[str, str]]) -> str:
+    """Table 3's rows (as read from table3.csv) as aligned text; columns as wide as needed."""
+    wt = max([7, *(len(r["terrain"]) for r in rows)])
+    wa = max([9, *(len(r["algorithm"]) for r in rows)])
+    lines = [f"{'terrain':<{wt}} {'algorithm':<{wa}} {'L m':>6} {'H m':>6} {'f Hz':>5} "
+             f"{'reward':>7} {'IQR':>6} {'paper':>6}"]
+    for r in rows:
+        lines.append(f"{r['terrain']:<{wt}} {r['algorithm']:<{wa}} "
+                     f"{float(r['step_length_m']):>6.3f} {float(r['step_height_m']):>6.3f} "
+                     f"{float(r['step_frequency_hz']):>5.2f} {float(r['reward']):>7.4f} "
+                     f"{float(r['reward_iqr']):>6.4f} {r['paper_reward'] or '-':>6}")
+    return "\n".join(lines)

@@ -31,9 +31,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"terrain presets (Table 1 version {TERRAIN_PRESETS_VERSION}, soils version "
           f"{SOIL_PRESETS_VERSION})")
-    print(f"  {'name':<11}{'model':<15}{'class':<6}  parameters; note")
+    # column widths from the content (at least the historical 11 and 15), a space between
+    wn = max(11, 1 + max(map(len, TERRAIN_PRESETS)))
+    wm = max(15, 1 + max(len(t.model) for t in TERRAIN_PRESETS.values()))
+    print(f"  {'name':<{wn}}{'model':<{wm}}{'class':<6}  parameters; note")
     for name, t in TERRAIN_PRESETS.items():
-        print(f"  {name:<11}{t.model:<15}{t.terrain_class or '-':<6}  {t.describe()}; {t.note}")
+        print(f"  {name:<{wn}}{t.model:<{wm}}{t.terrain_class or '-':<6}  {t.describe()}; "
+              f"{t.note}")
     print(f"user terrains: a .toml file with model = {' | '.join(GROUND_MODELS)}; "
           f"spring-damper (the default) keys: {', '.join(SPRING_DAMPER_KEYS)} (optional class, "
           f"note); bekker-wong keys: {', '.join(BEKKER_WONG_KEYS)} (optional "
