@@ -108,7 +108,9 @@ def test_render_the_best_of_a_run(gl: str, capsys: pytest.CaptureFixture[str],
     out = tmp_path / "best.png"
     code, text, _ = run(capsys, "render", "--run", str(tmp_path / "run"), "--out", str(out),
                         "--seconds", "0.5", "--size", "64x36", "--strip", "3")
-    assert code == 0 and out.is_file() and "3 frame(s) of 192x36" in text
+    assert code == 0 and out.is_file()
+    assert "a strip of 3 frame(s) side by side, 192x36 px (each 64x36), from 0 to" in text
+    assert "fps" not in text  # a still has no frame rate
     code, _, err = run(capsys, "render", "--run", str(_fake_run(tmp_path / "r2", "my-soil")),
                        "--out", str(out))
     assert code == 2 and "not a preset" in err

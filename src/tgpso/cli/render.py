@@ -160,6 +160,21 @@ def _render(args: argparse.Namespace, settings: RenderSettings, sources: list[An
     except GLUnavailableError as exc:
         raise UsageError(str(exc)) from None
     w, h = info.size_px
+    if output_format(args.out) == ".png":  # a still: its frames and when they were taken
+        print(f"wrote {info.path}: a strip of {info.frames} frame(s) side by side, {w}x{h} px "
+              f"(each {w // info.frames}x{h}), {_strip_span(settings, seconds)} of the walk, "
+              f"in {info.wall_s:.1f} s")
+        return 0
     print(f"wrote {info.path}: {info.frames} frame(s) of {w}x{h} px at {info.fps} fps in "
           f"{info.wall_s:.1f} s ({info.frames_per_s:.1f} frames/s)")
     return 0
+
+
+def _strip_span(settings: RenderSettings, seconds: float) -> str:
+    """When a strip's frames were taken ("from 0 to 3.967 s"), as the renderer picks them."""
+    from tgpso.render.encode import strip_indices
+
+    picks = strip_indices(settings.n_frames(seconds), settings.strip_frames) / settings.fps
+    if len(picks) == 1:
+        return f"at {picks[0]:.3g} s"
+    return f"from {picks[0]:.3g} to {picks[-1]:.3g} s"
