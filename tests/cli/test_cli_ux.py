@@ -112,14 +112,17 @@ def test_a_folder_output_that_is_a_file_is_refused(
     assert a_file.read_text() == "not a folder\n"
 
 
-def test_the_report_output_is_checked_too(tmp_path: Path,
+@pytest.mark.parametrize("out, why", [("notes.md", "exists and is not a folder"),
+                                      ("notes.md/x", "notes.md is a file, not a folder")])
+def test_the_report_output_is_checked_too(out: str, why: str, tmp_path: Path,
                                           capsys: pytest.CaptureFixture[str]) -> None:
     results = tmp_path / "results"
     results.mkdir()
     (results / "compare.json").write_text("{}")
     (tmp_path / "notes.md").write_text("")
-    code, _, err = run(capsys, "report", str(results), "--out", str(tmp_path / "notes.md"))
-    assert "--out: " in one_line_error(code, err)
+    code, _, err = run(capsys, "report", str(results), "--out", str(tmp_path / out))
+    line = one_line_error(code, err)
+    assert line.startswith("tgpso: error: --out: ") and line.endswith(why)
 
 
 def test_an_unwritable_folder_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str],
