@@ -229,7 +229,7 @@ FLAG_ERRORS = [
     (["reproduce", "--seeds", "0", "--out", "{tmp}"], "--seeds must be >= 1, got 0"),
     (["reproduce", "--terrains", "rock,lava", "--out", "{tmp}"], "--terrains: unknown terrain"),
     (["landscape", "--terrain", "rock", "--grid", "1,2,2", "--out", "{tmp}"],
-     "--grid: every axis needs at least 2 points"),
+     "--grid: every grid axis needs at least 2 points"),
     (["landscape", "--terrain", "rock", "--polish-evals", "0", "--out", "{tmp}"],
      "--polish-evals must be >= 1"),
     (["render", "--terrain", "rock", "--out", "w.png", "--fps", "0"], "--fps: fps must be"),

@@ -63,8 +63,8 @@ def parse_grid(text: str) -> tuple[int, int, int]:
         raise UsageError(f"--grid: expected 3 comma-separated whole numbers NL,NH,NF, got "
                          f"{text!r}")
     if min(values) < 2:
-        raise UsageError(f"--grid: every axis needs at least 2 points (both ends of the box), "
-                         f"got {text!r}")
+        raise UsageError(f"--grid: every grid axis needs at least 2 points (both ends of the "
+                         f"box), got {text!r}")
     return values[0], values[1], values[2]
 
 
