@@ -6,14 +6,20 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tgpso.cli.common import UsageError, dumps, terrain_arg
+from tgpso.cli.common import dumps, terrain_arg
+from tgpso.cli.flags import from_flags
+from tgpso.cli.outputs import check_out_file
 from tgpso.tasks.bevameter import BevameterSettings, run_bevameter
 
 _DEFAULTS = BevameterSettings()
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bevameter", help="virtual bevameter: plate sinkage and shear on a soil")
+    p = sub.add_parser(
+        "bevameter", help="virtual bevameter: plate sinkage and shear on a soil",
+        description="Press a plate into a deformable soil, unload and reload it, and shear it, "
+        "in simulation; compare the sinkage and shear stress with Bekker's and Janosi's "
+        "formulas.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="a bekker-wong soil: preset (see `tgpso terrains`) or .toml file")
     p.add_argument("--plate-radius", type=float, default=_DEFAULTS.plate_radius_m, metavar="M",
@@ -30,10 +36,18 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.plot is not None and args.plot.suffix.lower() != ".png":
-        raise UsageError(f"--plot: {args.plot} must end in .png")
-    settings = BevameterSettings(plate_radius_m=args.plate_radius, load_n=args.load,
-                                 shear_displacement_m=args.shear_displacement)
+    check_out_file(args.plot, "--plot", suffixes=(".png",))
+    from tgpso.model.bevameter import build_bevameter
+
+    def plate(plate_radius_m: float = _DEFAULTS.plate_radius_m) -> object:
+        return build_bevameter(args.terrain, plate_radius_m)  # compiles in milliseconds
+
+    from_flags(plate, {"plate_radius_m": "--plate-radius"}, plate_radius_m=args.plate_radius)
+    settings = from_flags(BevameterSettings, {"plate_radius_m": "--plate-radius",
+                                              "load_n": "--load",
+                                              "shear_displacement_m": "--shear-displacement"},
+                          plate_radius_m=args.plate_radius, load_n=args.load,
+                          shear_displacement_m=args.shear_displacement)
     result = run_bevameter(args.terrain, settings)
     record = result.to_dict()
     if args.plot is not None:

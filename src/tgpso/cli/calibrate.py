@@ -8,6 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings
+from tgpso.cli.flags import at_least
+from tgpso.cli.outputs import check_out_file
 from tgpso.experiments.calibration import (
     calibrate_thresholds,
     classification_accuracy,
@@ -22,7 +24,11 @@ from tgpso.terrain.thresholds import thresholds_to_dict, write_thresholds
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("calibrate", help="set sinkage thresholds from the reference terrains")
+    p = sub.add_parser(
+        "calibrate", help="set sinkage thresholds from the reference terrains",
+        description="Walk the fixed gait on a rock, a sand and a clay reference terrain and set "
+        "the sinkage thresholds between their classes; optionally survey the search box for "
+        "the reward's normalisation constants and the thresholds' accuracy.")
     p.add_argument("--out", type=Path, help="write the thresholds to this JSON file "
                    "(use it with --thresholds FILE)")
     p.add_argument("--survey", type=int, default=0, metavar="N",
@@ -34,14 +40,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="the terrain standing for each class, in that order (default "
                         "rock,sand,clay; e.g. rock,dry-sand,wet-loam for soils)")
     p.add_argument("--workers", type=int, default=2, help="rollout threads (default 2)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     add_sim_options(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.survey < 0 or args.workers < 1:
-        raise UsageError("calibrate: --survey must be >= 0 and --workers >= 1")
+    at_least(args.survey, 0, "--survey")
+    at_least(args.workers, 1, "--workers")
+    at_least(args.seed, 0, "--seed")
+    # .json: the only thresholds file --thresholds reads; its folder must exist (no mkdir)
+    check_out_file(args.out, "--out", suffixes=(".json",), make_parents=False)
     settings = evaluator_settings(args)
     references = [t.strip() for t in args.references.split(",")]
     if len(references) != 3 or not all(references):

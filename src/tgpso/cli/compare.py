@@ -13,13 +13,18 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.flags import at_least
+from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import CompareConfig, parse_list, run_comparison
 from tgpso.experiments.config import algorithm_names
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("compare", help="compare optimizers over terrains and seeds")
+    p = sub.add_parser(
+        "compare", help="compare optimizers over terrains and seeds",
+        description="Run every algorithm on every terrain for each seed at one evaluation "
+        "budget, then write the tables, statistics, figures and report of the grid.")
     p.add_argument("--terrains", default="rock,sand,clay", help="comma-separated presets/.toml")
     p.add_argument("--algorithms", default="fixed,pso,gwo,ngo,tgpso",
                    help=f"comma-separated, from: {', '.join(algorithm_names())}")
@@ -28,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--iterations", type=int, default=30,
                    help="budget = particles x iterations evaluations for every method")
     p.add_argument("--out", type=Path, required=True, help="output folder")
-    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--no-figures", action="store_true", help="write no figures")
     add_executor_options(p)
     add_sim_options(p)
     p.set_defaults(handler=run)
@@ -36,8 +41,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
-    if args.seeds < 1 or args.particles < 1 or args.iterations < 1:
-        raise UsageError("--seeds, --particles and --iterations must be >= 1")
+    check_out_folder(args.out, "--out")
+    for flag, value in (("--seeds", args.seeds), ("--particles", args.particles),
+                        ("--iterations", args.iterations)):
+        at_least(value, 1, flag)
     try:
         terrains = tuple(terrain_arg(t) for t in parse_list(args.terrains, "terrains"))
     except argparse.ArgumentTypeError as exc:

@@ -8,7 +8,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tgpso.cli.common import UsageError, add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, terrain_arg
+from tgpso.cli.flags import at_least
+from tgpso.cli.outputs import check_out_file
 from tgpso.experiments.timestep_convergence import HALVINGS, METRICS
 from tgpso.experiments.timestep_convergence_run import STEPS, ConvergenceConfig, run_convergence
 from tgpso.model.scene import PhysicsSettings
@@ -20,8 +22,11 @@ HEADER = ("metric", *(f"{h} max / median" for h in HALVINGS), "order p median",
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("convergence", help="time-step convergence of the metrics of walking "
-                       "gaits (dt, dt/2, dt/4 and 2 dt)")
+    p = sub.add_parser(
+        "convergence", help="time-step convergence of the metrics of walking gaits",
+        description="Walk a Latin-hypercube sample of walking gaits at dt, dt/2, dt/4 and 2 dt "
+        "and report how much each metric changes per halving of the time step, against "
+        "targets.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="preset name (see `tgpso terrains`) or a terrain .toml file")
     p.add_argument("--gaits", type=int, default=20, metavar="N",
@@ -38,12 +43,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.gaits < 1:
-        raise UsageError(f"--gaits must be >= 1, got {args.gaits}")
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
-    if args.out is not None and not args.out.parent.is_dir():
-        raise UsageError(f"--out: no directory {args.out.parent}")
+    at_least(args.gaits, 1, "--gaits")
+    at_least(args.seed, 0, "--seed")
+    at_least(args.workers, 1, "--workers")
+    check_out_file(args.out, "--out", make_parents=False)
     config = ConvergenceConfig(args.gaits, args.seed, evaluator_settings(args))
     from tgpso.cli.progress import overall_bar
 

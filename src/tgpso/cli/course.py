@@ -20,7 +20,10 @@ VIDEO_CAMERA = "follow"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("course", help="walk a course of mixed ground, sensing and adapting")
+    p = sub.add_parser(
+        "course", help="walk a course of mixed ground, sensing and adapting",
+        description="Walk a course of ground patches with a gait table, sensing the ground's "
+        "class from the robot's sensors and switching gaits; print or write what happened.")
     p.add_argument("--course", required=True, metavar="SPEC|FILE.toml",
                    help="inline TERRAIN:LENGTH_M,...[@START_M] (e.g. rock:4,dry-sand:4,"
                         "wet-loam:4) or a course .toml file")
@@ -115,20 +118,24 @@ def _check_args(args: argparse.Namespace) -> None:
                                                                           ".png"):
         raise UsageError(f"--video: cannot write {args.video!r}; use .mp4, .gif or .png")
     if args.video is not None:
+        from tgpso.cli.flags import from_flags
         from tgpso.render.settings import RenderSettings, parse_size
 
         width, height = parse_size(args.video_size)
-        RenderSettings(width_px=width, height_px=height, fps=args.video_fps)  # checks, one line
-    for flag, path in (("--plot", args.plot), ("--video", args.video)):
-        if path is not None and not Path(path).parent.resolve().is_dir():
-            raise UsageError(f"{flag}: folder {Path(path).parent} does not exist")
+        from_flags(RenderSettings, {"width_px": "--video-size", "height_px": "--video-size",
+                                    "fps": "--video-fps"},
+                   width_px=width, height_px=height, fps=args.video_fps)
+    from tgpso.cli.outputs import check_out_file
+
+    check_out_file(args.plot, "--plot", make_parents=False)
+    check_out_file(args.video, "--video", make_parents=False)
 
 
 def run(args: argparse.Namespace) -> int:
+    from tgpso.cli.flags import check_time_step
     from tgpso.control.adaptive import AdaptiveSettings
     from tgpso.control.gait_table import GaitTable
     from tgpso.ground.courses import parse_course
-    from tgpso.model.scene import PhysicsSettings
     from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
     from tgpso.tasks.course_records import comparison_row, course_record
 
@@ -137,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
     strategy, table = _table(args, course)
     adaptive = AdaptiveSettings(_thresholds(args.thresholds, course), sensing=args.sensing,
                                 confirm_landings=args.confirm)
-    settings = CourseSettings(physics=PhysicsSettings(timestep_s=args.dt),
+    settings = CourseSettings(physics=check_time_step(args.dt),
                               max_time_s=args.max_time_s)
     with course_simulator(course, settings, record_qpos=args.video is not None) as sim:
         if sim.settle_failure:
@@ -199,6 +206,7 @@ def _fmt(value: Any, spec: str) -> str:
 
 def format_summary(record: dict[str, Any]) -> str:
     """Readable text: headline, per-patch table, comparison table when present."""
+    wp = max([14, *(len(s["terrain"]) + 2 for s in record["segments"])])  # from the names
     lines = [
         f"course {record['course']['spec']} ({record['course']['length_m']:g} m), strategy "
         f"{record['strategy']}, sensing {record['sensing']}",
@@ -209,12 +217,12 @@ def format_summary(record: dict[str, Any]) -> str:
         f"{_fmt(record['cot'], '.3f')}, mean reward {_fmt(record['mean_reward'], '.3f')}, "
         f"classification accuracy {_fmt(record['classification_accuracy'], '.1%')}"
         f" ({_fmt(record['time_s'] / record['wall_s'], '.0f')}x real time)",
-        f"  {'patch':<14}{'class':<6}{'detected':<9}{'latency':>8}{'reward':>8}{'COT':>8}"
+        f"  {'patch':<{wp}}{'class':<6}{'detected':<9}{'latency':>8}{'reward':>8}{'COT':>8}"
         f"{'true sink mm':>13}{'est. mm':>10}{'err mm':>9}",
     ]
     for s in record["segments"]:
         lines.append(
-            f"  {s['terrain']:<14}{s['terrain_class'] or '-':<6}{s['detected'] or '-':<9}"
+            f"  {s['terrain']:<{wp}}{s['terrain_class'] or '-':<6}{s['detected'] or '-':<9}"
             f"{_fmt(s['detection_latency_cycles'], 'd'):>8}{_fmt(s['mean_reward'], '.3f'):>8}"
             f"{_fmt(s['cot'], '.3f'):>8}{_fmt(s['mean_sinkage_m'] * 1e3, '.4f'):>13}"
             f"{_fmt(s['estimated_sinkage_m'] * 1e3, '.4f'):>10}"

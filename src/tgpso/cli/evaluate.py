@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_floats, terrain_arg
-from tgpso.gait.params import GaitParams
+from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_gait, terrain_arg
 from tgpso.provenance import versions
 from tgpso.tasks import Evaluation, Evaluator
 
@@ -32,7 +31,10 @@ _TABLE_ROWS = (
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("evaluate", help="simulate one gait on one terrain and score it")
+    p = sub.add_parser(
+        "evaluate", help="simulate one gait on one terrain and score it",
+        description="Walk one gait (step length, height, frequency) on one terrain and print "
+        "its metrics, constraint violations, detected terrain class and reward.")
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="preset name (see `tgpso terrains`) or a terrain .toml file")
     p.add_argument("--gait", required=True, metavar="L,H,f",
@@ -43,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    gait = GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f"))
+    gait = parse_gait(args.gait)
     settings = evaluator_settings(args)
     with Evaluator(args.terrain, settings, nthread=1) as evaluator:
         result = evaluator.evaluate_one(gait)

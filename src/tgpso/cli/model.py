@@ -6,11 +6,16 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import UsageError, terrain_arg
-from tgpso.model.scene import PhysicsSettings, build_scene
+from tgpso.cli.flags import check_time_step
+from tgpso.cli.outputs import check_out_file
+from tgpso.model.scene import build_scene
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("model", help="write the MJCF scene of the robot on a terrain")
+    p = sub.add_parser(
+        "model", help="write the MJCF scene of the robot on a terrain",
+        description="Write the MuJoCo scene (robot, ground, lights) of a terrain as an MJCF "
+        "file, to open in MuJoCo's viewer.")
     p.add_argument("--terrain", required=True, type=terrain_arg, help="preset or .toml file")
     p.add_argument("--out", required=True, type=Path, help="output .xml path")
     p.add_argument("--dt", type=float, default=0.001, help="physics time step (s)")
@@ -18,9 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    scene = build_scene(args.terrain, physics=PhysicsSettings(timestep_s=args.dt))
-    if args.out.is_dir():
-        raise UsageError(f"--out: {args.out} is a directory; give a file name")
+    check_out_file(args.out, "--out")
+    scene = build_scene(args.terrain, physics=check_time_step(args.dt))
     try:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(scene.xml)

@@ -15,7 +15,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_floats
+from tgpso.cli.common import UsageError, add_sim_options, evaluator_settings, parse_gait
+from tgpso.cli.flags import from_flags
+from tgpso.cli.outputs import check_out_file
 from tgpso.render.settings import CAMERAS, RenderSettings, output_format, parse_size
 
 __all__ = ["prepare_gl", "register", "run"]
@@ -23,6 +25,8 @@ __all__ = ["prepare_gl", "register", "run"]
 _GL_ERROR: list[str] = []
 _MAX_SECONDS = 120.0
 _DEFAULT_SIZE = {"single": "640x360", "tiled": "320x180"}
+_FLAGS = {"width_px": "--size", "height_px": "--size", "fps": "--fps", "camera": "--camera",
+          "strip_frames": "--strip", "workers": "--workers", "multisamples": "--antialias"}
 
 
 def prepare_gl() -> None:
@@ -37,8 +41,11 @@ def prepare_gl() -> None:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("render", help="render the robot walking to .mp4, .gif or .png "
-                                      "(offscreen, no display needed)")
+    p = sub.add_parser(
+        "render", help="render the robot walking to .mp4, .gif or .png",
+        description="Render the robot walking, offscreen (no display needed), to an .mp4 or "
+        ".gif clip or a .png strip of frames: a given gait on a terrain, an optimize run's "
+        "best, or a comparison's methods side by side.")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--run", type=Path, metavar="DIR", help="the best gait of an optimize run")
     src.add_argument("--compare", type=Path, metavar="DIR",
@@ -73,17 +80,18 @@ def _settings(args: argparse.Namespace) -> tuple[RenderSettings, str]:
     fmt = output_format(args.out)
     size = parse_size(args.size or _DEFAULT_SIZE["tiled" if args.compare else "single"])
     antialias = args.antialias if args.antialias is not None else (4 if fmt == ".png" else 0)
-    settings = RenderSettings(width_px=size[0], height_px=size[1], fps=args.fps,
-                              camera=args.camera, force_arrows=not args.no_forces,
-                              caption=not args.no_caption, strip_frames=args.strip,
-                              workers=args.workers, multisamples=antialias)
+    settings = from_flags(RenderSettings, _FLAGS, base={"force_arrows": not args.no_forces,
+                                                        "caption": not args.no_caption},
+                          width_px=size[0], height_px=size[1], fps=args.fps,
+                          camera=args.camera, strip_frames=args.strip, workers=args.workers,
+                          multisamples=antialias)
     if not 0 < args.seconds <= _MAX_SECONDS:
         raise UsageError(f"--seconds must be in (0, {_MAX_SECONDS:g}], got {args.seconds:g}")
     return settings, fmt
 
 
 def _sources(args: argparse.Namespace) -> list[Any]:
-    from tgpso.gait.params import FIXED_GAIT, GaitParams
+    from tgpso.gait.params import FIXED_GAIT
     from tgpso.ground import resolve_terrain
     from tgpso.render.sources import GaitSource, compare_sources, run_source
 
@@ -111,8 +119,7 @@ def _sources(args: argparse.Namespace) -> list[Any]:
         return [run_source(args.run, override)]
     if override is None:
         raise UsageError("give --terrain (with an optional --gait), --run DIR or --compare DIR")
-    gait = (GaitParams.from_tuple(parse_floats(args.gait, 3, "--gait L,H,f")) if args.gait
-            else FIXED_GAIT)
+    gait = parse_gait(args.gait) if args.gait else FIXED_GAIT
     label = "fixed gait" if gait == FIXED_GAIT else "gait"
     return [GaitSource(label, override, gait, settings=settings)]
 
@@ -122,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.render.encode import check_writer
 
     settings, _ = _settings(args)
+    check_out_file(args.out, "--out")
     try:
         check_writer(args.out)
     except MissingDependencyError as exc:
@@ -152,6 +160,21 @@ def _render(args: argparse.Namespace, settings: RenderSettings, sources: list[An
     except GLUnavailableError as exc:
         raise UsageError(str(exc)) from None
     w, h = info.size_px
+    if output_format(args.out) == ".png":  # a still: its frames and when they were taken
+        print(f"wrote {info.path}: a strip of {info.frames} frame(s) side by side, {w}x{h} px "
+              f"(each {w // info.frames}x{h}), {_strip_span(settings, seconds)} of the walk, "
+              f"in {info.wall_s:.1f} s")
+        return 0
     print(f"wrote {info.path}: {info.frames} frame(s) of {w}x{h} px at {info.fps} fps in "
           f"{info.wall_s:.1f} s ({info.frames_per_s:.1f} frames/s)")
     return 0
+
+
+def _strip_span(settings: RenderSettings, seconds: float) -> str:
+    """When a strip's frames were taken ("from 0 to 3.967 s"), as the renderer picks them."""
+    from tgpso.render.encode import strip_indices
+
+    picks = strip_indices(settings.n_frames(seconds), settings.strip_frames) / settings.fps
+    if len(picks) == 1:
+        return f"at {picks[0]:.3g} s"
+    return f"from {picks[0]:.3g} to {picks[-1]:.3g} s"

@@ -7,10 +7,16 @@ import argparse
 from pathlib import Path
 
 from tgpso.cli.common import UsageError
+from tgpso.cli.outputs import check_out_file, check_out_folder
+
+TAKES = "report takes a folder written by tgpso compare or reproduce (with compare.json)"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("report", help="recompute a results folder's tables, figures and report")
+    p = sub.add_parser(
+        "report", help="recompute a results folder's tables, figures and report",
+        description="Recompute every table, figure and sentence of a compare or reproduce "
+        "results folder's report from its data alone.")
     p.add_argument("results", type=Path, metavar="RESULTS_DIR",
                    help="a folder written by tgpso reproduce or compare (holding data/)")
     p.add_argument("--out", type=Path, default=None,
@@ -25,7 +31,11 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.analysis import write_report
     from tgpso.optim import MissingDependencyError
 
+    _refuse_other_folders(args.results)
     _refuse_unfinished(args.results)
+    check_out_folder(args.results if args.out is None else args.out, "--out")
+    if args.findings is not None:
+        _check_findings(args.findings, args.results)
     try:
         written = write_report(args.results, args.out)
     except MissingDependencyError as exc:
@@ -35,6 +45,53 @@ def run(args: argparse.Namespace) -> int:
         _sync_findings(args.findings, args.results, Path(written["report"]))
         print(f"findings: {args.findings}")
     return 0
+
+
+def folder_kind(root: Path) -> str | None:
+    """What kind of results folder ``root`` is, as a phrase ("a landscape folder (from tgpso
+    landscape)"), from the files that kind always writes; None if none of them is there."""
+    def has(*names: str) -> bool:
+        return any((root / n).is_file() for n in names)
+
+    if has("compare.json"):
+        return "a comparison folder (from tgpso compare or reproduce)"
+    if has("landscape.json", "evaluations.csv.gz"):
+        return "a landscape folder (from tgpso landscape)"
+    if has("result.json", "checkpoint.json") and has("config.json"):
+        return "an optimize run folder (from tgpso optimize)"
+    if has("sensitivity.json"):
+        return "a sensitivity folder (from tgpso sensitivity)"
+    if root.is_dir() and any((d / "landscape.json").is_file() for d in root.iterdir()):
+        return "a folder of landscape folders (from tgpso landscape)"
+    return None
+
+
+def _refuse_other_folders(root: Path) -> None:
+    """Only a comparison has a report: name what ``root`` is instead, and what report takes."""
+    if not root.exists():
+        raise UsageError(f"RESULTS_DIR: {root} does not exist; {TAKES}")
+    if not root.is_dir():
+        raise UsageError(f"RESULTS_DIR: {root} is a file, not a folder; {TAKES}")
+    kind = folder_kind(root)
+    if kind is None:
+        raise UsageError(f"RESULTS_DIR: {root} is not a results folder; {TAKES}")
+    if not kind.startswith("a comparison"):
+        raise UsageError(f"RESULTS_DIR: {root} is {kind}; {TAKES}")
+
+
+def _check_findings(doc_path: Path, results: Path) -> None:
+    """Before any work: the findings document exists and has a block for ``results``."""
+    from tgpso.analysis.report.findings_doc import blocks
+
+    check_out_file(doc_path, "--findings")
+    key = results.as_posix().rstrip("/")
+    try:
+        doc = doc_path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(f"--findings {doc_path}: {exc.strerror or exc}") from None
+    if key not in blocks(doc):
+        raise UsageError(f"--findings {doc_path} has no block for {key} (a line "
+                         f"'<!-- findings of {key}: begin -->' and its end line)")
 
 
 def _sync_findings(doc_path: Path, results: Path, report_path: Path) -> None:

@@ -7,11 +7,15 @@ import csv
 from pathlib import Path
 
 from tgpso.cli.common import (
+    UsageError,
     add_executor_options,
     add_sim_options,
     check_workers,
     evaluator_settings,
+    terrain_arg,
 )
+from tgpso.cli.flags import at_least
+from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
 from tgpso.experiments.compare import parse_list
 from tgpso.experiments.config import algorithm_names
@@ -19,7 +23,10 @@ from tgpso.experiments.reproduce import PAPER_TERRAINS, STUDY_ALGORITHMS, reprod
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("reproduce", help="reproduce the paper's Tables 2-3 and figures")
+    p = sub.add_parser(
+        "reproduce", help="reproduce the paper's Tables 2-3 and figures",
+        description="Run the paper's experiment (its methods on rock, sand and clay, with "
+        "seeds) and write its Tables 2-3, statistics, figures and report.")
     p.add_argument("--quick", action="store_true",
                    help="7 seeds x 5 particles x 8 iterations instead of 10 seeds x 20 "
                         "particles x 30 iterations (9 methods; see experiments/reproduce.py)")
@@ -40,7 +47,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
+    check_out_folder(args.out, "--out")
+    if args.seeds is not None:
+        at_least(args.seeds, 1, "--seeds")
     terrains = parse_list(args.terrains, "terrains")
+    for name in terrains:  # named before the grid starts, as compare does
+        try:
+            terrain_arg(name)
+        except argparse.ArgumentTypeError as exc:
+            raise UsageError(f"--terrains: {exc}") from None
     algorithms = (parse_list(args.algorithms, "algorithms", algorithm_names())
                   if args.algorithms else None)
     settings = evaluator_settings(args)
@@ -51,12 +66,20 @@ def run(args: argparse.Namespace) -> int:
                             address=args.address, resume=args.resume, progress=bar.report)
     with written["table3"].open(newline="") as fh:
         rows = list(csv.DictReader(fh))
-    print(f"{'terrain':<7} {'algorithm':<9} {'L m':>6} {'H m':>6} {'f Hz':>5} {'reward':>7} "
-          f"{'IQR':>6} {'paper':>6}")
-    for r in rows:
-        print(f"{r['terrain']:<7} {r['algorithm']:<9} {float(r['step_length_m']):>6.3f} "
-              f"{float(r['step_height_m']):>6.3f} {float(r['step_frequency_hz']):>5.2f} "
-              f"{float(r['reward']):>7.4f} {float(r['reward_iqr']):>6.4f} "
-              f"{r['paper_reward'] or '-':>6}")
+    print(format_table3(rows))
     print(f"report: {written['report']}")
     return 0
+
+
+def format_table3(rows: list[dict[str, str]]) -> str:
+    """Table 3's rows (as read from table3.csv) as aligned text; columns as wide as needed."""
+    wt = max([7, *(len(r["terrain"]) for r in rows)])
+    wa = max([9, *(len(r["algorithm"]) for r in rows)])
+    lines = [f"{'terrain':<{wt}} {'algorithm':<{wa}} {'L m':>6} {'H m':>6} {'f Hz':>5} "
+             f"{'reward':>7} {'IQR':>6} {'paper':>6}"]
+    for r in rows:
+        lines.append(f"{r['terrain']:<{wt}} {r['algorithm']:<{wa}} "
+                     f"{float(r['step_length_m']):>6.3f} {float(r['step_height_m']):>6.3f} "
+                     f"{float(r['step_frequency_hz']):>5.2f} {float(r['reward']):>7.4f} "
+                     f"{float(r['reward_iqr']):>6.4f} {r['paper_reward'] or '-':>6}")
+    return "\n".join(lines)

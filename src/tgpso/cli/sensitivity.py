@@ -16,8 +16,9 @@ from tgpso.cli.common import (
     add_sim_options,
     dumps,
     evaluator_settings,
-    parse_floats,
+    parse_gait,
 )
+from tgpso.cli.outputs import check_out_folder
 from tgpso.landscape.sensitivity import PARAMETERS, parse_parameters, soil_of, text_table
 from tgpso.landscape.sensitivity_run import (
     DEFAULT_BUDGET,
@@ -105,12 +106,11 @@ def run(args: argparse.Namespace) -> int:
     parameters = parse_parameters(args.parameters)
     if args.budget < 0:
         raise UsageError(f"--budget must be >= 0, got {args.budget}")
-    if args.out is not None and args.out.exists() and not args.out.is_dir():
-        raise UsageError(f"--out: {args.out} exists and is not a folder")
+    check_out_folder(args.out, "--out")
     if args.landscape is not None:
         nominal = nominal_from_landscape(args.landscape, soil, settings)
     else:
-        gait = parse_floats(args.gait, 3, "--gait")
+        gait = parse_gait(args.gait).as_tuple()
         nominal = NominalOptimum(gait, DEFAULT_STEPS, {"given": list(gait)})  # type: ignore[arg-type]
     config = SensitivityConfig(terrain=soil, gait=nominal.gait, evaluator=settings,
                                budget=args.budget, parameters=parameters, steps=nominal.steps)
