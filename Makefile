@@ -35,9 +35,9 @@ gallery: $(BIN)/tgpso
 	$(BIN)/tgpso render --terrain rock --out docs/gallery/fixed-rock.gif $(GALLERY_OPTS)
 	$(BIN)/tgpso render --compare docs/results/quick --terrain rock --method tgpso \
 	  --out docs/gallery/tgpso-rock.gif $(GALLERY_OPTS)
-	$(BIN)/tgpso render --terrain dry-sand --thresholds soil \
+	$(BIN)/tgpso render --terrain dry-sand --thresholds true-soil \
 	  --out docs/gallery/fixed-dry-sand.gif $(GALLERY_OPTS)
-	$(BIN)/tgpso optimize --terrain dry-sand --thresholds soil --algorithm tgpso \
+	$(BIN)/tgpso optimize --terrain dry-sand --thresholds true-soil --algorithm tgpso \
 	  --particles 10 --iterations 6 --seed 0 --workers 1 --out out/gallery/dry-sand \
 	  --resume --quiet
 	$(BIN)/tgpso render --run out/gallery/dry-sand --out docs/gallery/tgpso-dry-sand.gif \

@@ -5,7 +5,7 @@ box are evaluated at 2 dt, dt, dt/2 and dt/4 (``tgpso convergence``, one Evaluat
 per metric the largest and median change per halving, the observed order and the Richardson
 error at dt, with PASS/FAIL against ``ConvergenceTargets`` (COT 1 %, reward 0.001 absolute,
 speed, sigma_z and sinkage 0.5 % per halving at the base step).  The soil grounds are scored
-with the soil thresholds (as ``--thresholds soil``), the Table 1 grounds with the calibrated
+with the soil thresholds (as ``--thresholds true-soil``), the Table 1 grounds with the calibrated
 ones.  Prints and writes docs/timestep-convergence.md (and, with --json, the whole record).
 
     python benchmarks/timestep_convergence.py [--gaits 60] [--seed 0] [--workers 2]
@@ -131,7 +131,7 @@ def report(records: dict[str, dict[str, Any]], args: argparse.Namespace,
         f"MuJoCo {v['mujoco']}, revision {v['git_revision']}; terrain presets "
         f"v{v['terrain_presets']}, soil presets v{v['soil_presets']}, reward constants "
         f"v{v['reward_constants']}).  Re-run one terrain with `tgpso convergence --terrain T "
-        f"--gaits {args.gaits} --seed {args.seed}` (add `--thresholds soil` on a soil).", "",
+        f"--gaits {args.gaits} --seed {args.seed}` (add `--thresholds true-soil` on a soil).", "",
         f"Steps compared: {dts}.  Gaits: the first {args.gaits} walking gaits (not failed, "
         "speed > 0.1 m/s at the base step) of a seeded Latin-hypercube sample of the box (the "
         "same candidates on every terrain).  A change per halving is |x(h/2) - x(h)| / |x(h/2)| "

@@ -49,6 +49,7 @@ def test_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     (["--course", "rock:1", "--gaits", "/nonexistent"], "not a folder"),
     (["--course", "rock:1", "--confirm", "0"], "--confirm"),
     (["--course", "rock:1", "--thresholds", "mine"], "--thresholds"),
+    (["--course", "rock:1", "--thresholds", "true-soil"], "use auto, estimate-table1"),
     (["--course", "rock:1", "--video", "out.txt"], "out.txt"),
     (["--course", "rock:1", "--video", "o.gif", "--video-size", "33x10"], "even"),
     (["--course", "rock:1", "--video", "o.gif", "--video-fps", "0"], "fps"),

@@ -74,6 +74,8 @@ def test_evaluate_accepts_a_user_terrain_file(capsys: pytest.CaptureFixture[str]
         (["evaluate", "--terrain", "rock", "--gait", "0.1,0.1,1", "--dt", "0"], "timestep"),
         (["evaluate", "--terrain", "rock", "--gait", "0.1,0.1,1", "--walk-s", "2"], "too short"),
         (["evaluate", "--terrain", "rock", "--gait", "0.1,0.1,1", "--thresholds", "x"], "one of"),
+        (["evaluate", "--terrain", "rock", "--gait", "0.1,0.1,1", "--thresholds", "table1"],
+         "use true-table1, true-soil"),
         (["evaluate", "--gait", "0.1,0.1,1"], "--terrain"),
         (["nonsense"], "invalid choice"),
     ],
@@ -147,3 +149,18 @@ def test_bench_prints_the_figures(capsys: pytest.CaptureFixture[str]) -> None:
     for key in ("raw_steps_per_s", "eval_steps_per_s_1", "eval_steps_per_s_2", "batch2_wall_s",
                 "raw_speedup_2_over_1"):
         assert figures[key] > 0
+
+
+@pytest.mark.parametrize(("old", "new", "kind"), [
+    ("calibrated", "true-table1", "true"), ("soil", "true-soil", "true"),
+    ("paper", "true-paper-m", "true"), ("paper-mm", "true-paper-mm", "true"),
+    ("table1", "estimate-table1", "estimate"), ("soil", "estimate-soil", "estimate")])
+def test_an_old_threshold_name_warns_in_one_line_and_gives_the_same_values(
+        capsys: pytest.CaptureFixture[str], old: str, new: str, kind: str) -> None:
+    from tgpso.cli.common import thresholds_from_arg
+    from tgpso.terrain.threshold_sets import Classifies
+
+    assert thresholds_from_arg(new, Classifies(kind)) == thresholds_from_arg(old, Classifies(kind))
+    out, err = capsys.readouterr()
+    assert out == "" and err == (f"tgpso: warning: --thresholds {old} is deprecated; use {new} "
+                                 "(the same values)\n")

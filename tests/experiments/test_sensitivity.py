@@ -218,6 +218,21 @@ def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert "--thresholds soil" in stored["command"]
 
 
+@pytest.mark.parametrize(("typed", "written"), [
+    ("true-table1", None), ("calibrated", None), ("true-soil", "true-soil"),
+    ("soil", "soil")])
+def test_the_recorded_command_names_thresholds_as_typed_unless_default(
+        typed: str, written: str | None) -> None:
+    from tgpso.cli import build_parser
+    from tgpso.cli.sensitivity import command_line
+
+    args = build_parser().parse_args(["sensitivity", "--terrain", "dry-sand", "--gait",
+                                      "0.1,0.05,1", "--thresholds", typed])
+    words = command_line(args).split()
+    assert (words[words.index("--thresholds") + 1] if "--thresholds" in words else None
+            ) == written
+
+
 def test_a_pool_gives_what_this_process_gives() -> None:
     config = SensitivityConfig(terrain=soil("wet-loam"), gait=(0.1, 0.05, 1.0), budget=0,
                                parameters=("pad",))

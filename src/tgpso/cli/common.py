@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from typing import Any
 
 
@@ -52,10 +53,12 @@ def add_sim_options(p: argparse.ArgumentParser) -> None:
                    help="protocol 1: every gait walks S seconds (the protocol of results made "
                         "before version 2); default: each gait walks its ramp-in cycle plus "
                         "whole measured cycles lasting at least 3 s (protocol 2)")
-    g.add_argument("--thresholds", default="calibrated", metavar="SOURCE",
-                   help="sinkage thresholds: calibrated (default; Table 1 grounds), soil "
-                        "(rock / dry-sand / wet-loam references), paper, paper-mm, or a JSON "
-                        "file written by `tgpso calibrate`")
+    g.add_argument("--thresholds", default="true-table1", metavar="SET",
+                   help="thresholds on the true stance sinkage: true-table1 (default; "
+                        "calibrated on Table 1 rock / sand / clay), true-soil (on rock / "
+                        "dry-sand / wet-loam), true-paper-m, true-paper-mm (the paper's "
+                        "values read as metres / millimetres), or a JSON file written by "
+                        "`tgpso calibrate`")
     g.add_argument("--weights-from", choices=("detected", "true"), default="detected",
                    help="reward weights of the detected terrain class (default) or of the "
                         "simulated terrain")
@@ -68,18 +71,29 @@ def add_sim_options(p: argparse.ArgumentParser) -> None:
                         "sensor's touch-down samples (see docs/MODEL.md)")
 
 
-def thresholds_from_arg(source: str) -> Any:
-    from tgpso.terrain.classify import PAPER_THRESHOLDS, PAPER_THRESHOLDS_MM
-    from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS, SOIL_THRESHOLDS, read_thresholds
+def thresholds_from_arg(source: str, classifies: Any = None, extra: tuple[str, ...] = ()
+                        ) -> Any:
+    """Thresholds for ``--thresholds``: a registry set of the kind this command classifies
+    (default the true stance sinkage; an old name warns on stderr, one line, and gives the
+    same values) or a JSON file; one-line UsageError otherwise.  ``extra`` are the command's
+    own words (they are named in the error, the caller handles them)."""
+    from tgpso.terrain.threshold_sets import (
+        Classifies,
+        deprecated_alias,
+        threshold_set,
+    )
+    from tgpso.terrain.thresholds import read_thresholds
 
-    named = {"calibrated": CALIBRATED_THRESHOLDS, "soil": SOIL_THRESHOLDS,
-             "paper": PAPER_THRESHOLDS,
-             "paper-mm": PAPER_THRESHOLDS_MM}
-    if source in named:
-        return named[source]
+    kind = Classifies.TRUE_SINKAGE if classifies is None else classifies
+    new = deprecated_alias(source, kind)
+    if new is not None:
+        print(f"tgpso: warning: --thresholds {source} is deprecated; use {new} (the same "
+              "values)", file=sys.stderr)
     if not source.endswith(".json"):
-        raise UsageError(f"--thresholds: {source!r} is not one of {', '.join(named)} "
-                         "or a .json file")
+        try:
+            return threshold_set(source, kind, also=extra).thresholds
+        except ValueError as exc:
+            raise UsageError(f"--thresholds: {exc} or a .json file") from None
     try:
         return read_thresholds(source)
     except OSError as exc:

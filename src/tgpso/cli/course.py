@@ -33,9 +33,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sensing", choices=("robot", "oracle"), default="robot",
                    help="robot: estimate from encoders, IMU and foot forces (default); oracle: "
                         "true sinkage below the known ground plane, for comparison")
-    p.add_argument("--thresholds", default="auto", metavar="auto|table1|soil|FILE.json",
-                   help="sinkage thresholds on the robot's estimate: auto (soil set if the "
-                        "course has soil, else Table 1 set), table1, soil, or a JSON file")
+    p.add_argument("--thresholds", default="auto",
+                   metavar="auto|estimate-table1|estimate-soil|FILE.json",
+                   help="thresholds on the robot's own sinkage estimate: auto (estimate-soil "
+                        "if the course has soil, else estimate-table1), estimate-table1 "
+                        "(calibrated on Table 1 rock / sand / clay), estimate-soil (on rock / "
+                        "dry-sand / wet-loam), or a JSON file")
     p.add_argument("--confirm", type=int, default=3, metavar="N",
                    help="landings of one class needed to accept it (debouncing; default 3)")
     p.add_argument("--compare", action="store_true",
@@ -85,24 +88,13 @@ def _has_soil(course: Any) -> bool:
 
 
 def _thresholds(text: str, course: Any) -> Any:
-    from tgpso.control.thresholds import (
-        ROBOT_SOIL_THRESHOLDS,
-        ROBOT_TABLE1_THRESHOLDS,
-        robot_thresholds,
-    )
-    from tgpso.terrain.thresholds import read_thresholds
+    from tgpso.cli.common import thresholds_from_arg
+    from tgpso.control.thresholds import robot_thresholds
+    from tgpso.terrain.threshold_sets import Classifies
 
-    named = {"table1": ROBOT_TABLE1_THRESHOLDS, "soil": ROBOT_SOIL_THRESHOLDS}
     if text == "auto":
         return robot_thresholds(_has_soil(course))
-    if text in named:
-        return named[text]
-    if not text.endswith(".json"):
-        raise UsageError(f"--thresholds: {text!r} is not auto, table1, soil or a .json file")
-    try:
-        return read_thresholds(text)
-    except OSError as exc:
-        raise UsageError(f"--thresholds: cannot read {text}: {exc.strerror}") from None
+    return thresholds_from_arg(text, Classifies.ESTIMATE, extra=("auto",))
 
 
 def _check_args(args: argparse.Namespace) -> None:

@@ -29,8 +29,9 @@ from tgpso.experiments.sensitivity_run import (
     run_sensitivity,
     write_sensitivity,
 )
+from tgpso.terrain.threshold_sets import Classifies, deprecated_alias
 
-_SIM_DEFAULTS = {"dt": 0.001, "walk_s": None, "thresholds": "calibrated",
+_SIM_DEFAULTS = {"dt": 0.001, "walk_s": None, "thresholds": "true-table1",
                  "weights_from": "detected", "swing_profile": "body-cycloid",
                  "sinkage_reference": "surface"}
 """add_sim_options' defaults: the command written to README.md names the others."""
@@ -90,7 +91,8 @@ def command_line(args: argparse.Namespace) -> str:
         words += ["--parameters", ",".join(parse_parameters(args.parameters))]
     for name, default in _SIM_DEFAULTS.items():
         value = getattr(args, name)
-        if value != default:
+        same = name == "thresholds" and deprecated_alias(value, Classifies.TRUE_SINKAGE) == default
+        if value != default and not same:  # an old name is written as it was typed
             words += [f"--{name.replace('_', '-')}", str(value)]
     if args.out is not None:
         words += ["--out", str(args.out)]

@@ -4,8 +4,9 @@ targets from the signals so far) and choose gaits.
 - ``scheduled``: a fixed gait schedule;
 - ``sensing``: sinkage as the robot senses it (encoders, IMU, foot forces);
 - ``adaptive``: feel the ground, classify it (debounced), switch weights and gait;
-- ``gait_table``: terrain class -> gait, built in or from results; ``thresholds``: sinkage
-  thresholds calibrated on the robot's own estimate.
+- ``gait_table``: terrain class -> gait, built in or from results; ``thresholds``: the
+  course's choice of the sets calibrated on the robot's own estimate (values in
+  ``tgpso.terrain.threshold_sets``: ``estimate-table1``, ``estimate-soil``).
 """
 
 from tgpso.control.adaptive import AdaptiveController, AdaptiveSettings, Debouncer

@@ -1,59 +1,31 @@
-"""Sinkage thresholds for the robot's own estimate, calibrated on reference grounds.
+"""The robot-estimate threshold sets for the course's controller, by the names it used before.
 
-The one-gait task's thresholds (``tgpso.terrain.CALIBRATED_THRESHOLDS``) are calibrated on the
-true sinkage of the fixed gait.  An online controller classifies what the robot estimates
-(``tgpso.control.sensing``: the larger of two successive landing estimates) while walking its
-gait table's gaits, so its thresholds are calibrated on exactly that: the mean classified value
-on one reference ground per class, each walked for 10 s with that class's table gait
-(``tgpso.tasks.course_sensing.calibrate``; re-measured by a slow test and by
-benchmarks/course_sensing.py), thresholds at the geometric means of neighbours.
-
-Sinkage alone cannot order all grounds by class: Table 1 clay sinks 0.25 mm, dry sand (class
-sand) 25 mm, and the clayey-soil preset (class clay) only 2-5 mm.  So there are two sets, one
-per family of grounds, chosen for a course by the family its patches belong to (a mission
-setting, like the paper's thresholds; never from where the robot is):
-
-- ``ROBOT_TABLE1_THRESHOLDS`` for courses of Table 1 spring-damper grounds (references rock,
-  sand, clay with the built-in Table 1 gaits);
-- ``ROBOT_SOIL_THRESHOLDS`` for courses with deformable soil (references rock, dry-sand,
-  wet-loam with the built-in soil gaits).
-
-Set v3 is calibrated with the gait tables made under physics version 2 (joint work from the
-applied servo torque, soil presets 2); v2 used the protocol 2 tables of physics version 1, v1
-the protocol 1 tables.
+The values live in the registry of the pure layer (``tgpso.terrain.threshold_sets``:
+``estimate-table1`` and ``estimate-soil``); this module keeps the controller's choice of
+one for a course.
 """
 
 from __future__ import annotations
 
-from types import MappingProxyType
-
 from tgpso.terrain.classify import Thresholds
-from tgpso.terrain.thresholds import thresholds_from_reference
+from tgpso.terrain.estimate_thresholds import (
+    ESTIMATE_SOIL as ROBOT_SOIL_THRESHOLDS,
+)
+from tgpso.terrain.estimate_thresholds import (
+    ESTIMATE_SOIL_REFERENCE_M as ROBOT_SOIL_REFERENCE_M,
+)
+from tgpso.terrain.estimate_thresholds import (
+    ESTIMATE_TABLE1 as ROBOT_TABLE1_THRESHOLDS,
+)
+from tgpso.terrain.estimate_thresholds import (
+    ESTIMATE_TABLE1_REFERENCE_M as ROBOT_TABLE1_REFERENCE_M,
+)
 
 __all__ = ["ROBOT_SOIL_REFERENCE_M", "ROBOT_SOIL_THRESHOLDS", "ROBOT_TABLE1_REFERENCE_M",
            "ROBOT_TABLE1_THRESHOLDS", "robot_thresholds"]
 
-ROBOT_TABLE1_REFERENCE_M = MappingProxyType(
-    {"rock": 1.8599e-05, "sand": 4.2688e-05, "clay": 2.4015e-04})
-"""Mean classified estimate (m) on rock, sand, clay (MuJoCo 4.0.1, dt 1 ms, terrain presets
-v1, physics v2)."""
-ROBOT_SOIL_REFERENCE_M = MappingProxyType(
-    {"rock": 1.8599e-05, "sand": 2.2115e-02, "clay": 1.17539e-01})
-"""Mean classified estimate (m) on rock, dry-sand, wet-loam (same conditions, soil presets
-v2)."""
-
-ROBOT_TABLE1_THRESHOLDS: Thresholds = thresholds_from_reference(
-    ROBOT_TABLE1_REFERENCE_M,
-    source="robot estimate, Table 1 set v3: rock 0.0186 mm, sand 0.0427 mm, clay 0.2402 mm "
-           "with the built-in Table 1 gaits")
-"""0.0282 mm (rock/sand), 0.1013 mm (sand/clay)."""
-ROBOT_SOIL_THRESHOLDS: Thresholds = thresholds_from_reference(
-    ROBOT_SOIL_REFERENCE_M,
-    source="robot estimate, soil set v3: rock 0.0186 mm, dry-sand 22.11 mm, wet-loam 117.5 mm "
-           "with the built-in soil gaits")
-"""0.641 mm (rock/sand), 51.0 mm (sand/clay)."""
-
 
 def robot_thresholds(has_soil: bool) -> Thresholds:
-    """The set for a course with (True) or without deformable soil patches."""
+    """The set for a course with (True, ``estimate-soil``) or without (``estimate-table1``)
+    deformable soil patches: what ``tgpso course --thresholds auto`` takes."""
     return ROBOT_SOIL_THRESHOLDS if has_soil else ROBOT_TABLE1_THRESHOLDS

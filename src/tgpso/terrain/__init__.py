@@ -1,4 +1,5 @@
-"""Terrain: mean stance sinkage -> terrain class -> reward weights; threshold calibration."""
+"""Terrain: mean stance sinkage -> terrain class -> reward weights; threshold calibration and
+the registry of named threshold sets (``threshold_sets``)."""
 
 from tgpso.terrain.classify import (
     PAPER_THRESHOLDS,
@@ -6,6 +7,12 @@ from tgpso.terrain.classify import (
     TERRAIN_CLASSES,
     Thresholds,
     classify,
+)
+from tgpso.terrain.threshold_sets import (
+    THRESHOLD_SETS,
+    Classifies,
+    ThresholdSet,
+    threshold_set,
 )
 from tgpso.terrain.thresholds import (
     CALIBRATED_THRESHOLDS,
@@ -23,10 +30,14 @@ __all__ = [
     "PAPER_THRESHOLDS_MM",
     "TERRAIN_CLASSES",
     "TERRAIN_WEIGHTS",
+    "THRESHOLD_SETS",
+    "Classifies",
     "ObjectiveWeights",
+    "ThresholdSet",
     "Thresholds",
     "classify",
     "read_thresholds",
+    "threshold_set",
     "thresholds_from_reference",
     "weights_for",
     "write_thresholds",
