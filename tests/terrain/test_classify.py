@@ -45,3 +45,21 @@ def test_thresholds_need_a_source() -> None:
 def test_classify_rejects_non_finite_sinkage(bad: float) -> None:
     with pytest.raises(ValueError, match="finite"):
         classify(bad, PAPER_THRESHOLDS)
+
+
+def test_a_terrain_class_is_its_plain_string_everywhere_it_is_written() -> None:
+    import csv
+    import io
+    import json
+
+    from tgpso.terrain import TERRAIN_CLASSES, TerrainClass
+
+    got = classify(1.0, PAPER_THRESHOLDS_MM)
+    assert got is TerrainClass.CLAY and got == "clay" and {"clay": 1}[got] == 1
+    assert [c.value for c in TerrainClass] == ["rock", "sand", "clay"] == list(TERRAIN_CLASSES)
+    assert (str(got), f"{got}", f"{got:>5}", "%s" % got) == ("clay", "clay", " clay", "clay")
+    assert json.dumps({got: [got]}) == '{"clay": ["clay"]}'
+    buf = io.StringIO()
+    csv.writer(buf).writerow([got])
+    assert buf.getvalue().strip() == "clay"
+    assert TerrainClass("sand") is TerrainClass.SAND

@@ -19,6 +19,8 @@ from matplotlib.figure import Figure
 __all__ = ["plot_course"]
 
 _CLASSES = ("rock", "sand", "clay")
+"""``tgpso.terrain.TerrainClass``'s values, spelled here: analysis reads results files and
+imports no other layer (docs/ARCHITECTURE.md)."""
 _SHADE = {"rock": "#8c8c90", "sand": "#d9c28c", "clay": "#8c5c3d", None: "#bbbbbb"}
 _FLOOR_MM = 1e-3
 """Sinkages below 1 micron (and estimates at or below zero) are drawn at this floor (mm)."""

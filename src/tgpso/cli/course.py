@@ -138,11 +138,12 @@ def run(args: argparse.Namespace) -> int:
         others = []
         if args.compare:
             from tgpso.gait.params import FIXED_GAIT
+            from tgpso.terrain.classify import TerrainClass
 
             rivals = [("fixed", GaitTable.uniform(FIXED_GAIT, "fixed gait everywhere"))]
             rivals += [(f"{c}-optimum", GaitTable.uniform(table.gait_for(c),
                                                           f"{c} optimum everywhere"))
-                       for c in ("rock", "sand", "clay")]
+                       for c in TerrainClass]
             others = [walk_course(sim, course, t, adaptive, settings, name)
                       for name, t in rivals if not (strategy == "fixed" and name == "fixed")]
         model = sim.scene.model

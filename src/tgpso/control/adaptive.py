@@ -31,7 +31,7 @@ from tgpso.gait.params import GaitParams
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.signals import Signals
 from tgpso.sim.closed_loop import SignalsSoFar
-from tgpso.terrain.classify import Thresholds, classify
+from tgpso.terrain.classify import TerrainClass, Thresholds, classify
 from tgpso.terrain.weights import ObjectiveWeights, weights_for
 
 __all__ = ["AdaptiveController", "AdaptiveSettings", "CycleDecision", "Debouncer", "Landing",
@@ -139,7 +139,7 @@ class AdaptiveController:
                  robot: RobotGeometry = DEFAULT_ROBOT,
                  initial_gait: GaitParams | None = None) -> None:
         self.table, self.settings, self.dt_s, self.robot = table, settings, dt_s, robot
-        first = initial_gait or table.gait_for("rock")
+        first = initial_gait or table.gait_for(TerrainClass.ROCK)
         self.oscillator = GaitOscillator(first, dt_s, robot, ramp_cycles=settings.ramp_cycles,
                                          transition_cycles=settings.transition_cycles)
         self.debouncer = Debouncer(settings.confirm_landings)

@@ -33,12 +33,13 @@ from types import MappingProxyType
 from typing import Any
 
 from tgpso.gait.params import GaitParams
+from tgpso.terrain.classify import TerrainClass
 from tgpso.tomlfile import read_toml
 
 __all__ = ["SOIL_GAITS", "TABLE1_GAITS", "GaitTable", "gait_table_from_results",
            "gait_table_from_toml"]
 
-CLASSES = ("rock", "sand", "clay")
+CLASSES: tuple[TerrainClass, ...] = tuple(TerrainClass)
 _GAIT_KEYS = ("step_length_m", "step_height_m", "step_frequency_hz")
 
 
@@ -79,9 +80,9 @@ class GaitTable:
 
 
 TABLE1_GAITS = GaitTable({
-    "rock": GaitParams(0.26054640785608657, 0.011736090938187838, 1.9714369775932745),
-    "sand": GaitParams(0.3, 0.01618465996924703, 1.7078468145042751),
-    "clay": GaitParams(0.28892886537751095, 0.016086347365537542, 1.7720497810547406),
+    TerrainClass.ROCK: GaitParams(0.26054640785608657, 0.011736090938187838, 1.9714369775932745),
+    TerrainClass.SAND: GaitParams(0.3, 0.01618465996924703, 1.7078468145042751),
+    TerrainClass.CLAY: GaitParams(0.28892886537751095, 0.016086347365537542, 1.7720497810547406),
 }, "built-in Table 1 table: TGPSO optima (20 x 30, seed 0, weights of the terrain's class) on "
    "rock, sand and clay (docs/results/course/gaits/table1)")
 """For the paper's Table 1 grounds: one ridge of long, low, fast steps, rewards 0.898 / 0.945 /
@@ -89,9 +90,9 @@ TABLE1_GAITS = GaitTable({
 (physics version 2)."""
 
 SOIL_GAITS = GaitTable({
-    "rock": GaitParams(0.26054640785608657, 0.011736090938187838, 1.9714369775932745),
-    "sand": GaitParams(0.3, 0.05466546698743205, 1.8892201042174372),
-    "clay": GaitParams(0.3, 0.18553507313424614, 2.0),
+    TerrainClass.ROCK: GaitParams(0.26054640785608657, 0.011736090938187838, 1.9714369775932745),
+    TerrainClass.SAND: GaitParams(0.3, 0.05466546698743205, 1.8892201042174372),
+    TerrainClass.CLAY: GaitParams(0.3, 0.18553507313424614, 2.0),
 }, "built-in soil table: TGPSO optima (20 x 30, seed 0, weights of the terrain's class) on "
    "rock, dry-sand and wet-loam (docs/results/course/gaits/soil)")
 """For deformable ground (physics version 2, soil presets 2).  Measured: on dry-sand the gait

@@ -18,11 +18,11 @@ from tgpso.gait.params import FIXED_GAIT, GaitParams
 from tgpso.gait.sampling import sample_gaits
 from tgpso.ground import resolve_terrain
 from tgpso.tasks import Evaluation, Evaluator, EvaluatorSettings
-from tgpso.terrain.classify import TERRAIN_CLASSES, Thresholds, classify
+from tgpso.terrain.classify import TerrainClass, Thresholds, classify
 from tgpso.terrain.thresholds import thresholds_from_reference
 
-REFERENCE_TERRAINS = TERRAIN_CLASSES
-"""The presets that define the classes: each class's reference terrain bears its name."""
+REFERENCE_TERRAINS: tuple[str, ...] = tuple(c.value for c in TerrainClass)
+"""The presets that define the classes: each class's reference preset bears its name."""
 WALKING_SPEED_MPS = 0.1
 """Gaits slower than this do not count as walking for the COT percentiles (SPEC section 5)."""
 PERCENTILES = (1, 5, 10, 25, 50, 75, 90, 95, 99)
@@ -36,8 +36,8 @@ def reference_sinkage_m(
 ) -> dict[str, float]:
     """Median over ``gaits`` of the mean stance sinkage (m) on each reference terrain, keyed
     by the class each stands for (``terrains``: one terrain per class, rock to clay)."""
-    out = {}
-    for cls, name in zip(TERRAIN_CLASSES, terrains, strict=True):
+    out: dict[str, float] = {}
+    for cls, name in zip(TerrainClass, terrains, strict=True):
         ground = resolve_terrain(name)
         if ground.terrain_class not in (None, cls):
             raise ValueError(f"calibrate: {name} stands for {ground.terrain_class}, not {cls}")

@@ -34,9 +34,9 @@ from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.experiments.records import write_json
 from tgpso.ground import resolve_terrain
 from tgpso.tasks import EvaluatorSettings
-from tgpso.terrain.classify import TERRAIN_CLASSES
+from tgpso.terrain.classify import TerrainClass
 
-PAPER_TERRAINS = TERRAIN_CLASSES
+PAPER_TERRAINS: tuple[str, ...] = tuple(c.value for c in TerrainClass)
 """The paper's three grounds: the presets named after the classes."""
 PAPER_ALGORITHMS = ("fixed", "pso", "gwo", "ngo-sequential", "tgpso")
 """The paper's comparison, with NGO as published (the sequential loop)."""

@@ -25,7 +25,7 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
-from tgpso.terrain.classify import TERRAIN_CLASSES
+from tgpso.terrain.classify import TerrainClass
 
 __all__ = ["MODEL_KEY_DEFAULT", "STANDARD_GRAVITY_MPS2", "GroundModel", "check_gravity",
            "check_terrain_class", "gravity_record"]
@@ -56,7 +56,8 @@ class GroundModel(Protocol):
 
     @property
     def terrain_class(self) -> str | None:
-        """"rock", "sand", "clay" (the paper's classes) or None for an unclassed ground."""
+        """The paper's class it stands for ("rock", "sand", "clay": a ``TerrainClass`` value)
+        or None for an unclassed ground."""
         ...
 
     @property
@@ -103,6 +104,6 @@ def gravity_record(gravity_mps2: float) -> dict[str, float]:
 
 def check_terrain_class(terrain_class: str | None, name: str) -> None:
     """ValueError unless ``terrain_class`` is None or one of the paper's classes."""
-    if terrain_class is not None and terrain_class not in TERRAIN_CLASSES:
-        raise ValueError(f"terrain {name}: class must be one of {', '.join(TERRAIN_CLASSES)}, "
+    if terrain_class is not None and terrain_class not in tuple(TerrainClass):
+        raise ValueError(f"terrain {name}: class must be one of {', '.join(TerrainClass)}, "
                          f"got {terrain_class!r}")

@@ -23,7 +23,7 @@ from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.courses import Course
 from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
-from tgpso.terrain.classify import TERRAIN_CLASSES, Thresholds
+from tgpso.terrain.classify import TerrainClass, Thresholds
 from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS, thresholds_from_reference
 
 __all__ = ["SensingReport", "calibrate", "measure_sensing"]
@@ -85,10 +85,10 @@ def calibrate(references: Mapping[str, GroundModel], table: GaitTable, name: str
               walk_s: float = 10.0) -> tuple[Thresholds, dict[str, SensingReport]]:
     """Thresholds from the robot's mean estimate on ``references`` (class -> ground), each
     walked with ``table``'s gait for its class."""
-    reports = {c: measure_sensing(references[c], table.gait_for(c), walk_s)
-               for c in TERRAIN_CLASSES}
-    means = {c: r.classified_m for c, r in reports.items()}
-    text = ", ".join(f"{c} {references[c].name} {means[c] * 1e3:.4g} mm" for c in TERRAIN_CLASSES)
+    reports: dict[str, SensingReport] = {
+        c: measure_sensing(references[c], table.gait_for(c), walk_s) for c in TerrainClass}
+    means: dict[str, float] = {c: r.classified_m for c, r in reports.items()}
+    text = ", ".join(f"{c} {references[c].name} {means[c] * 1e3:.4g} mm" for c in TerrainClass)
     return thresholds_from_reference(
         means, source=f"{name}: robot's own estimate with the {table.source.split(':')[0]} "
                       f"gaits on {text}"), reports

@@ -5,6 +5,7 @@ from tgpso.terrain.classify import (
     PAPER_THRESHOLDS,
     PAPER_THRESHOLDS_MM,
     TERRAIN_CLASSES,
+    TerrainClass,
     Thresholds,
     classify,
 )
@@ -33,6 +34,7 @@ __all__ = [
     "THRESHOLD_SETS",
     "Classifies",
     "ObjectiveWeights",
+    "TerrainClass",
     "ThresholdSet",
     "Thresholds",
     "classify",

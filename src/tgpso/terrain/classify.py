@@ -1,15 +1,36 @@
 """Terrain class from mean stance sinkage (paper section 2.2.4, SPEC section 4).
 
-delta < sand_m -> rock; sand_m <= delta < clay_m -> sand; delta >= clay_m -> clay.
+delta < sand_m -> rock; sand_m <= delta < clay_m -> sand; delta >= clay_m -> clay: a
+``TerrainClass``.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import Enum
 
-TERRAIN_CLASSES = ("rock", "sand", "clay")
-"""In order of increasing sinkage."""
+
+class TerrainClass(str, Enum):
+    """The paper's three terrain classes, in order of increasing sinkage.
+
+    A member is its string (``TerrainClass.ROCK == "rock"``, same hash, ``str()`` and
+    f-strings give ``"rock"``, JSON writes ``"rock"``), so a class read from a file, a preset or
+    a results record compares equal to it and every record keeps its plain strings."""
+
+    ROCK = "rock"
+    SAND = "sand"
+    CLAY = "clay"
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __format__(self, format_spec: str) -> str:
+        return self.value.__format__(format_spec)
+
+
+TERRAIN_CLASSES: tuple[TerrainClass, ...] = tuple(TerrainClass)
+"""The classes in order of increasing sinkage (the same as iterating ``TerrainClass``)."""
 
 
 @dataclass(frozen=True)
@@ -43,12 +64,12 @@ PAPER_THRESHOLDS_MM = Thresholds(
 """Nearly separates the Table 1 terrains (SPEC section 4)."""
 
 
-def classify(sinkage_m: float, thresholds: Thresholds) -> str:
-    """"rock", "sand" or "clay" for a mean stance sinkage delta (m); negative counts as rock."""
+def classify(sinkage_m: float, thresholds: Thresholds) -> TerrainClass:
+    """The class of a mean stance sinkage delta (m); negative counts as rock."""
     if not math.isfinite(sinkage_m):
         raise ValueError(f"classify: sinkage must be a finite number, got {sinkage_m!r}")
     if sinkage_m < thresholds.sand_m:
-        return "rock"
+        return TerrainClass.ROCK
     if sinkage_m < thresholds.clay_m:
-        return "sand"
-    return "clay"
+        return TerrainClass.SAND
+    return TerrainClass.CLAY

@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
-from tgpso.terrain.classify import TERRAIN_CLASSES, Thresholds
+from tgpso.terrain.classify import TerrainClass, Thresholds
 
 FILE_FORMAT = 1
 """Version of the thresholds JSON layout."""
@@ -28,16 +28,16 @@ def thresholds_from_reference(sinkage_by_terrain: Mapping[str, float],
     ``sinkage_by_terrain`` needs positive finite values for "rock", "sand" and "clay", strictly
     increasing in that order (other keys are ignored).
     """
-    missing = [name for name in TERRAIN_CLASSES if name not in sinkage_by_terrain]
+    missing = [name for name in TerrainClass if name not in sinkage_by_terrain]
     if missing:
         raise ValueError(f"calibrate: missing reference sinkage for {', '.join(missing)}")
-    refs = [float(sinkage_by_terrain[name]) for name in TERRAIN_CLASSES]
+    refs = [float(sinkage_by_terrain[name]) for name in TerrainClass]
+    got = {c.value: v for c, v in zip(TerrainClass, refs, strict=True)}
     if not all(math.isfinite(v) and v > 0 for v in refs):
-        raise ValueError(f"calibrate: reference sinkages must be positive and finite, got "
-                         f"{dict(zip(TERRAIN_CLASSES, refs, strict=True))}")
+        raise ValueError(f"calibrate: reference sinkages must be positive and finite, got {got}")
     if not refs[0] < refs[1] < refs[2]:
         raise ValueError("calibrate: reference sinkages must increase strictly rock < sand < "
-                         f"clay, got {dict(zip(TERRAIN_CLASSES, refs, strict=True))}")
+                         f"clay, got {got}")
     rock, sand, clay = refs
     return Thresholds(math.sqrt(rock * sand), math.sqrt(sand * clay), source)
 

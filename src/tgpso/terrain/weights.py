@@ -6,8 +6,11 @@ Values from the paper's section 2.2.4 (SPEC section 5): the primary objective we
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+
+from tgpso.terrain.classify import TerrainClass
 
 _SUM_TOL = 1e-9
 
@@ -32,16 +35,16 @@ class ObjectiveWeights:
         return (self.speed, self.stability, self.efficiency)
 
 
-TERRAIN_WEIGHTS = MappingProxyType({
-    "rock": ObjectiveWeights(speed=0.2, stability=0.5, efficiency=0.3),
-    "sand": ObjectiveWeights(speed=0.5, stability=0.2, efficiency=0.3),
-    "clay": ObjectiveWeights(speed=0.3, stability=0.2, efficiency=0.5),
+TERRAIN_WEIGHTS: Mapping[str, ObjectiveWeights] = MappingProxyType({
+    TerrainClass.ROCK: ObjectiveWeights(speed=0.2, stability=0.5, efficiency=0.3),
+    TerrainClass.SAND: ObjectiveWeights(speed=0.5, stability=0.2, efficiency=0.3),
+    TerrainClass.CLAY: ObjectiveWeights(speed=0.3, stability=0.2, efficiency=0.5),
 })
 """Read-only mapping terrain class -> weights."""
 
 
 def weights_for(terrain_class: str) -> ObjectiveWeights:
-    """The weights of a terrain class ("rock", "sand" or "clay")."""
+    """The weights of a terrain class (a ``TerrainClass`` or its string)."""
     try:
         return TERRAIN_WEIGHTS[terrain_class]
     except KeyError:
