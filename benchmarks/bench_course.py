@@ -14,11 +14,11 @@ from __future__ import annotations
 import sys
 
 from tgpso.control import SOIL_GAITS, TABLE1_GAITS, AdaptiveSettings, robot_thresholds
+from tgpso.experiments.course_sensing import measure_sensing
 from tgpso.gait.params import FIXED_GAIT
 from tgpso.ground import SOIL_PRESETS, resolve_terrain
 from tgpso.ground.courses import parse_course
 from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
-from tgpso.tasks.course_sensing import measure_sensing
 
 
 def speed() -> None:

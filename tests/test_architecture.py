@@ -39,8 +39,9 @@ ALLOWED: dict[str, set[str]] = {
     "tasks": {"robot", "signals", "gait", "ground", "model", "sim", "control", "metrics",
               "terrain", "reward"},
     "provenance": {"ground", "reward"},
+    # the sensing calibration walks the controller's gait tables (control sits below tasks)
     "experiments": {"robot", "gait", "ground", "optim", "tasks", "terrain", "reward", "metrics",
-                    "provenance", "analysis", "model", "sim"},
+                    "provenance", "analysis", "model", "sim", "control"},
     "analysis": set(),
     "api": {"gait", "ground", "tasks", "experiments"},
     "render": {"robot", "signals", "gait", "ground", "model", "sim", "tasks", "analysis"},

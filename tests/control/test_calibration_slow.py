@@ -6,8 +6,8 @@ import pytest
 
 from tgpso.control import SOIL_GAITS, TABLE1_GAITS
 from tgpso.control.thresholds import ROBOT_SOIL_REFERENCE_M, ROBOT_TABLE1_REFERENCE_M
+from tgpso.experiments.course_sensing import calibrate
 from tgpso.ground import resolve_terrain
-from tgpso.tasks.course_sensing import calibrate
 
 
 @pytest.mark.slow
