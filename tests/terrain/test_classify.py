@@ -57,7 +57,8 @@ def test_a_terrain_class_is_its_plain_string_everywhere_it_is_written() -> None:
     got = classify(1.0, PAPER_THRESHOLDS_MM)
     assert got is TerrainClass.CLAY and got == "clay" and {"clay": 1}[got] == 1
     assert [c.value for c in TerrainClass] == ["rock", "sand", "clay"] == list(TERRAIN_CLASSES)
-    assert (str(got), f"{got}", f"{got:>5}", "%s" % got) == ("clay", "clay", " clay", "clay")
+    assert (str(got), f"{got}", f"{got:>5}", "-".join([got, got])) == (
+        "clay", "clay", " clay", "clay-clay")
     assert json.dumps({got: [got]}) == '{"clay": ["clay"]}'
     buf = io.StringIO()
     csv.writer(buf).writerow([got])
