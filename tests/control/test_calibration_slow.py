@@ -1,21 +1,21 @@
-"""The robot-estimate thresholds re-measured (slow: six 10 s walks)."""
+"""The robot-estimate thresholds re-measured (slow-marked: six 10 s walks, ~6 s on one core):
+the data file's references are reproduced at the digits they are written with."""
 
 from __future__ import annotations
 
 import pytest
 
-from tgpso.control import SOIL_GAITS, TABLE1_GAITS
-from tgpso.control.thresholds import ROBOT_SOIL_REFERENCE_M, ROBOT_TABLE1_REFERENCE_M
-from tgpso.experiments.course_sensing import calibrate
-from tgpso.ground import resolve_terrain
+from tgpso.experiments.course_sensing import (
+    ESTIMATE_SET_DEFINITIONS,
+    EstimateSetDefinition,
+    measure_references,
+    reproduces,
+)
+from tgpso.terrain.estimate_thresholds import ESTIMATE_CALIBRATIONS
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("refs", "table", "want"), [
-    ({"rock": "rock", "sand": "sand", "clay": "clay"}, TABLE1_GAITS, ROBOT_TABLE1_REFERENCE_M),
-    ({"rock": "rock", "sand": "dry-sand", "clay": "wet-loam"}, SOIL_GAITS,
-     ROBOT_SOIL_REFERENCE_M)])
-def test_reference_estimates_are_reproduced(refs: dict, table: object, want: dict) -> None:
-    _, reports = calibrate({c: resolve_terrain(t) for c, t in refs.items()}, table, "test")  # type: ignore[arg-type]
-    for cls, value in want.items():
-        assert reports[cls].classified_m == pytest.approx(value, rel=1e-3)
+@pytest.mark.parametrize("definition", ESTIMATE_SET_DEFINITIONS, ids=lambda d: d.name)
+def test_reference_estimates_are_reproduced(definition: EstimateSetDefinition) -> None:
+    measured = {c: r.classified_m for c, r in measure_references(definition).items()}
+    assert reproduces(ESTIMATE_CALIBRATIONS[definition.name], definition, measured), measured

@@ -1,12 +1,17 @@
-"""How well the robot senses sinkage: estimator error per preset, and thresholds calibrated
-from the robot's own estimate.
+"""How well the robot senses sinkage: estimator error per preset, and the experiment that
+calibrates the thresholds on the robot's own estimate and writes what it finds.
 
 ``measure_sensing(ground, gait)`` walks one uniform ground with one gait and compares every
 landing's estimate with the true sinkage of the same feet at the same instant (and with the
 true mean stance sinkage, the quantity the one-gait task classifies).  ``calibrate(...)``
 measures the mean estimate on one reference ground per class, walking that class's gait of a
 gait table, and puts each threshold at the geometric mean of its neighbours, as
-``tgpso calibrate`` does for the true sinkage (SPEC section 4).
+``tgpso calibrate`` does for the true sinkage (SPEC section 4).  ``measure_references`` does so
+for one of the registry's ``estimate-*`` sets (``ESTIMATE_SET_DEFINITIONS``) and
+``recalibrated`` decides what the data file then holds: a measurement that agrees with the
+file at its digits keeps the set as written; one that differs makes a new version.
+``benchmarks/course_sensing.py`` runs it for every set and writes
+``src/tgpso/data/estimate_thresholds.toml`` (read by ``tgpso.terrain.estimate_thresholds``).
 """
 
 from __future__ import annotations
@@ -18,15 +23,25 @@ from dataclasses import dataclass
 import numpy as np
 
 from tgpso.control.adaptive import AdaptiveSettings
-from tgpso.control.gait_table import GaitTable
+from tgpso.control.gait_table import SOIL_GAITS, TABLE1_GAITS, GaitTable
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.courses import Course
+from tgpso.ground.files import resolve_terrain
+from tgpso.model.scene import PHYSICS_VERSION
+from tgpso.provenance import versions
 from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
 from tgpso.terrain.classify import TerrainClass, Thresholds
+from tgpso.terrain.estimate_thresholds import (
+    EstimateCalibration,
+    agrees_at_stored_digits,
+    round_significant,
+)
 from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS, thresholds_from_reference
 
-__all__ = ["SensingReport", "calibrate", "measure_sensing"]
+__all__ = ["ESTIMATE_SET_DEFINITIONS", "EstimateSetDefinition", "SensingReport", "calibrate",
+           "conditions_now", "measure_references", "measure_sensing", "new_calibration",
+           "recalibrated", "reproduces"]
 
 
 @dataclass(frozen=True)
@@ -92,3 +107,86 @@ def calibrate(references: Mapping[str, GroundModel], table: GaitTable, name: str
     return thresholds_from_reference(
         means, source=f"{name}: robot's own estimate with the {table.source.split(':')[0]} "
                       f"gaits on {text}"), reports
+
+
+@dataclass(frozen=True)
+class EstimateSetDefinition:
+    """What an ``estimate-*`` set is calibrated on: its references and the gaits walking them."""
+
+    name: str
+    label: str
+    """How its source names it ("Table 1", "soil")."""
+    references: Mapping[str, str]
+    """Class -> reference preset."""
+    table: GaitTable
+    gaits: str
+    """How the data file names the table ("built-in soil gaits")."""
+
+
+ESTIMATE_SET_DEFINITIONS: tuple[EstimateSetDefinition, ...] = (
+    EstimateSetDefinition("estimate-table1", "Table 1",
+                          {"rock": "rock", "sand": "sand", "clay": "clay"}, TABLE1_GAITS,
+                          "built-in Table 1 gaits"),
+    EstimateSetDefinition("estimate-soil", "soil",
+                          {"rock": "rock", "sand": "dry-sand", "clay": "wet-loam"}, SOIL_GAITS,
+                          "built-in soil gaits"),
+)
+"""The registry's robot-estimate sets, in the data file's order."""
+
+
+def reproduces(previous: EstimateCalibration, definition: EstimateSetDefinition,
+               measured_m: Mapping[str, float]) -> bool:
+    """Whether references measured for ``definition`` agree with ``previous`` (the same
+    grounds, every value at the digits it is written with)."""
+    return dict(previous.references) == dict(definition.references) and all(
+        agrees_at_stored_digits(previous.reference_estimate_m[c], measured_m[c])
+        for c in TerrainClass)
+
+
+def new_calibration(definition: EstimateSetDefinition, measured_m: Mapping[str, float],
+                    version: int, command: str, conditions: str) -> EstimateCalibration:
+    """A set of ``version`` from measured references (m): rounded to the data file's
+    significant digits, thresholds at their geometric means."""
+    refs = {c.value: round_significant(measured_m[c]) for c in TerrainClass}
+    text = ", ".join(f"{definition.references[c]} {refs[c] * 1e3:.4g} mm" for c in refs)
+    source = (f"robot estimate, {definition.label} set v{version}: {text} with the "
+              f"{definition.gaits}")
+    return EstimateCalibration(
+        name=definition.name, version=version, references=definition.references,
+        gaits=definition.gaits, reference_estimate_m=refs,
+        thresholds=thresholds_from_reference(refs, source), conditions=conditions,
+        command=command)
+
+
+def recalibrated(definition: EstimateSetDefinition, previous: EstimateCalibration | None,
+                 measured_m: Mapping[str, float], version: int | None, command: str,
+                 conditions: str) -> EstimateCalibration:
+    """What the data file holds for ``definition`` after a measurement: ``previous`` as
+    written if the measurement reproduces it, else a new set of ``version``, which must be
+    given and exceed ``previous``'s (ValueError, one line)."""
+    if previous is not None and reproduces(previous, definition, measured_m):
+        return previous
+    if version is None or (previous is not None and version <= previous.version):
+        was = f"set v{previous.version}" if previous is not None else "no set"
+        raise ValueError(f"{definition.name}: the measurement differs from {was}; write it "
+                         f"as a new version (--version N, N > "
+                         f"{previous.version if previous is not None else 0})")
+    return new_calibration(definition, measured_m, version, command, conditions)
+
+
+def measure_references(definition: EstimateSetDefinition, walk_s: float = 10.0
+                       ) -> dict[str, SensingReport]:
+    """Each class's reference ground of ``definition`` walked ``walk_s`` (s) with its gait."""
+    references = {c: resolve_terrain(g) for c, g in definition.references.items()}
+    _, reports = calibrate(references, definition.table, definition.name, walk_s)
+    return reports
+
+
+def conditions_now(definition: EstimateSetDefinition) -> str:
+    """What a measurement made now is made under (MuJoCo, time step, versions)."""
+    v = versions()
+    soil = any(not resolve_terrain(g).uses_rigid_contact for g in definition.references.values())
+    presets = f"terrain presets v{v['terrain_presets']}" + (
+        f", soil presets v{v['soil_presets']}" if soil else "")
+    dt_ms = CourseSettings().physics.timestep_s * 1e3
+    return f"MuJoCo {v['mujoco']}, dt {dt_ms:g} ms, {presets}, physics v{PHYSICS_VERSION}"
