@@ -73,3 +73,19 @@ def test_the_readme_terrain_files_load(tmp_path: Path) -> None:
         path.write_text(text)
         models.add(load_terrain_toml(path).model)
     assert models == {"spring-damper", "bekker-wong"}
+
+
+def test_the_ground_keyword_and_its_old_name() -> None:
+    gait = (0.18, 0.07, 1.0)
+    new = tgpso.evaluate(ground="rock", gaits=gait).to_dict()
+    with pytest.warns(DeprecationWarning, match=r"evaluate\(terrain=...\) is deprecated"):
+        old = tgpso.evaluate(terrain="rock", gaits=gait).to_dict()
+    assert old == new == tgpso.evaluate("rock", gait).to_dict()
+    with pytest.raises(TypeError, match="both ground and terrain"):
+        tgpso.evaluate("rock", gait, terrain="rock")
+    with pytest.raises(TypeError, match="missing its ground"):
+        tgpso.optimize(algorithm="random")
+    with pytest.warns(DeprecationWarning, match=r"optimize\(terrain=...\)"):
+        found = tgpso.optimize(terrain="rock", algorithm="random", population=2, iterations=1)
+    assert found.best == tgpso.optimize(ground="rock", algorithm="random", population=2,
+                                        iterations=1).best

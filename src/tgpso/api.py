@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,11 +24,26 @@ from tgpso.tasks import Evaluation, Evaluator, EvaluatorSettings
 __all__ = ["GaitSearch", "evaluate", "optimize"]
 
 GaitLike = GaitParams | Sequence[float]
-Terrain = str | os.PathLike[str] | GroundModel
+Ground = str | os.PathLike[str] | GroundModel
+"""A ground: a preset name, a ground .toml file, or a ground model."""
+Terrain = Ground
+"""The old name of ``Ground``."""
+
+_UNSET: Any = object()
 
 
-def _ground(terrain: Terrain) -> GroundModel:
-    return terrain if isinstance(terrain, GroundModel) else resolve_terrain(terrain)
+def _ground(ground: Any, terrain: Any, call: str) -> GroundModel:
+    """The ground of ``call``, also given by its old keyword ``terrain`` (DeprecationWarning)."""
+    if terrain is not _UNSET:
+        if ground is not _UNSET:
+            raise TypeError(f"{call}() got both ground and terrain (its old name)")
+        warnings.warn(f"{call}(terrain=...) is deprecated; use {call}(ground=...)",
+                      DeprecationWarning, stacklevel=3)
+        ground = terrain
+    if ground is _UNSET:
+        raise TypeError(f"{call}() missing its ground (a preset name, a .toml file or a ground "
+                        "model)")
+    return ground if isinstance(ground, GroundModel) else resolve_terrain(ground)
 
 
 def _gait(gait: GaitLike) -> GaitParams:
@@ -35,19 +51,23 @@ def _gait(gait: GaitLike) -> GaitParams:
 
 
 @overload
-def evaluate(terrain: Terrain, gaits: GaitParams | tuple[float, ...], *,
+def evaluate(ground: Ground, gaits: GaitParams | tuple[float, ...], *,
              settings: EvaluatorSettings | None = ..., nthread: int = ...) -> Evaluation: ...
 @overload
-def evaluate(terrain: Terrain, gaits: list[GaitLike], *,
+def evaluate(ground: Ground, gaits: list[GaitLike], *,
              settings: EvaluatorSettings | None = ..., nthread: int = ...) -> list[Evaluation]: ...
-def evaluate(terrain: Any, gaits: Any, *, settings: EvaluatorSettings | None = None,
-             nthread: int = 1) -> Any:
+def evaluate(ground: Any = _UNSET, gaits: Any = _UNSET, *,
+             settings: EvaluatorSettings | None = None, nthread: int = 1,
+             terrain: Any = _UNSET) -> Any:
     """Evaluate one gait (``GaitParams`` or an (L m, H m, f Hz) tuple) or a list of them on a
-    terrain (a preset name, a .toml path or a ground model); same numbers as
-    ``tgpso evaluate``."""
+    ground (a preset name, a .toml file or a ground model); same numbers as
+    ``tgpso evaluate``.  ``terrain=`` is the ground's old keyword (deprecated)."""
+    model = _ground(ground, terrain, "evaluate")
+    if gaits is _UNSET:
+        raise TypeError("evaluate() missing its gaits")
     one = isinstance(gaits, (GaitParams, tuple))
     batch = [_gait(gaits)] if one else [_gait(g) for g in gaits]
-    with Evaluator(_ground(terrain), settings, nthread=nthread) as ev:
+    with Evaluator(model, settings, nthread=nthread) as ev:
         results = ev.evaluate(batch)
     return results[0] if one else results
 
@@ -65,18 +85,22 @@ class GaitSearch:
     run_dir: Path | None
 
 
-def optimize(terrain: Terrain, *, algorithm: str = "tgpso",
+def optimize(ground: Ground = _UNSET, *, algorithm: str = "tgpso",
              population: int = 20, iterations: int = 30, seed: int = 0,
              out: str | os.PathLike[str] | None = None, nthread: int = 1,
-             settings: EvaluatorSettings | None = None) -> GaitSearch:
-    """Search (L, H, f) on a terrain with one algorithm (``tgpso optimize``'s numbers for the
-    same seed); the run is written to ``out`` (resumable) or to a temporary folder."""
+             settings: EvaluatorSettings | None = None, terrain: Ground = _UNSET
+             ) -> GaitSearch:
+    """Search (L, H, f) on a ground (a preset name, a .toml file or a ground model) with one
+    algorithm (``tgpso optimize``'s numbers for the same seed); the run is written to ``out``
+    (resumable) or to a temporary folder.  ``terrain=`` is the ground's old keyword
+    (deprecated)."""
     from tgpso.experiments.config import RunConfig
     from tgpso.experiments.executors import InlineExecutor
     from tgpso.experiments.runner import run_optimization
 
     config = RunConfig.from_iterations(
-        iterations=iterations, population=population, terrain=_ground(terrain),
+        iterations=iterations, population=population,
+        terrain=_ground(ground, terrain, "optimize"),
         algorithm=algorithm, seed=seed, evaluator=settings or EvaluatorSettings())
     executor = InlineExecutor(config.terrain, config.evaluator, nthread)
     try:
