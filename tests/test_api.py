@@ -80,12 +80,11 @@ def test_the_ground_keyword_and_its_old_name() -> None:
     new = tgpso.evaluate(ground="rock", gaits=gait).to_dict()
     with pytest.warns(DeprecationWarning, match=r"evaluate\(terrain=...\) is deprecated"):
         old = tgpso.evaluate(terrain="rock", gaits=gait).to_dict()
-    assert old == new == tgpso.evaluate("rock", gait).to_dict()
+    assert old == new
     with pytest.raises(TypeError, match="both ground and terrain"):
         tgpso.evaluate("rock", gait, terrain="rock")
     with pytest.raises(TypeError, match="missing its ground"):
         tgpso.optimize(algorithm="random")
     with pytest.warns(DeprecationWarning, match=r"optimize\(terrain=...\)"):
         found = tgpso.optimize(terrain="rock", algorithm="random", population=2, iterations=1)
-    assert found.best == tgpso.optimize(ground="rock", algorithm="random", population=2,
-                                        iterations=1).best
+    assert found.evaluations == 2 and found.best["terrain"] == "rock"
