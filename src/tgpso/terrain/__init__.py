@@ -1,11 +1,19 @@
-"""Terrain: mean stance sinkage -> terrain class -> reward weights; threshold calibration."""
+"""Terrain: mean stance sinkage -> terrain class -> reward weights; threshold calibration and
+the registry of named threshold sets (``threshold_sets``)."""
 
 from tgpso.terrain.classify import (
     PAPER_THRESHOLDS,
     PAPER_THRESHOLDS_MM,
     TERRAIN_CLASSES,
+    TerrainClass,
     Thresholds,
     classify,
+)
+from tgpso.terrain.threshold_sets import (
+    THRESHOLD_SETS,
+    Classifies,
+    ThresholdSet,
+    threshold_set,
 )
 from tgpso.terrain.thresholds import (
     CALIBRATED_THRESHOLDS,
@@ -23,10 +31,15 @@ __all__ = [
     "PAPER_THRESHOLDS_MM",
     "TERRAIN_CLASSES",
     "TERRAIN_WEIGHTS",
+    "THRESHOLD_SETS",
+    "Classifies",
     "ObjectiveWeights",
+    "TerrainClass",
+    "ThresholdSet",
     "Thresholds",
     "classify",
     "read_thresholds",
+    "threshold_set",
     "thresholds_from_reference",
     "weights_for",
     "write_thresholds",
