@@ -42,7 +42,7 @@ class Rules:
     modules allowed to import by name."""
 
     allowed: Mapping[str, frozenset[str]]
-    """unit -> the units its row names (``anything``: every unit)."""
+    """unit -> the units its row names (``anything``: every unit that does not name it)."""
     shared: Mapping[str, frozenset[str] | None]
     """unit -> the further units that may import it (None: every unit)."""
     dynamic: frozenset[str]
@@ -117,8 +117,10 @@ def parse_rules(text: str) -> Rules:
             raise ValueError(f"ARCHITECTURE.md: {what} names {unknown}, which have no row")
         return found
 
-    allowed = {u: names - {u} if cell.startswith("anything") else named(cell, u)
-               for u, cell in rows.items()}
+    allowed = {u: named(cell, u) for u, cell in rows.items() if not cell.startswith("anything")}
+    for u, cell in rows.items():  # anything: every unit but those that build on it
+        if cell.startswith("anything"):
+            allowed[u] = names - {u} - {v for v, below in allowed.items() if u in below}
     shared = {u: None if cell.startswith("every unit") else named(cell, u)
               for u, cell in also.items() if cell}
     dynamic = frozenset(name for cells in _table(text, "| module | imports by name")
