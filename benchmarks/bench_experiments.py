@@ -25,11 +25,11 @@ from pathlib import Path
 
 from tgpso.experiments.config import RunConfig
 from tgpso.experiments.executors import LocalExecutor
-from tgpso.experiments.records import read_rows
 from tgpso.experiments.reproduce import reproduce
 from tgpso.experiments.runner import run_optimization
 from tgpso.gait.params import GaitParams
 from tgpso.ground import resolve_terrain
+from tgpso.results.rows import read_rows
 from tgpso.tasks import Evaluator
 
 

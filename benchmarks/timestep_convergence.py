@@ -26,7 +26,6 @@ from typing import Any
 
 from tgpso.cli.common import dumps
 from tgpso.cli.convergence import HEADER, summary_rows
-from tgpso.experiments.records import write_atomic
 from tgpso.experiments.timestep_convergence import (
     ABSOLUTE_METRICS,
     ConvergenceTargets,
@@ -36,6 +35,7 @@ from tgpso.experiments.timestep_convergence_run import STEPS, ConvergenceConfig,
 from tgpso.ground import resolve_terrain
 from tgpso.model.scene import PhysicsSettings
 from tgpso.provenance import versions
+from tgpso.results.files import write_atomic
 from tgpso.tasks import EvaluatorSettings
 from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS, SOIL_THRESHOLDS
 

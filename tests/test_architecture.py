@@ -23,10 +23,12 @@ SRC = Path(tgpso.__file__).parent
 ALLOWED: dict[str, set[str]] = {
     "extras": set(),
     "tomlfile": set(),
+    # results folders: layout, readers and writers; numbers and text only, no tgpso schema
+    "results": set(),
     "robot": set(),
     "signals": {"robot"},
     "optim": set(),
-    "terrain": set(),
+    "terrain": {"results"},  # writes its thresholds files atomically
     "gait": {"robot"},
     "metrics": {"robot", "signals"},
     "reward": {"metrics", "terrain"},
@@ -35,24 +37,26 @@ ALLOWED: dict[str, set[str]] = {
     "sim": {"robot", "signals", "ground", "model"},
     # a sensing controller reads stance from the foot forces (metrics.stance) and classifies
     # sinkage (terrain); both are pure NumPy layers below it
-    "control": {"robot", "signals", "gait", "sim", "metrics", "terrain"},
+    "control": {"robot", "signals", "gait", "sim", "metrics", "terrain", "results"},
     "tasks": {"robot", "signals", "gait", "ground", "model", "sim", "control", "metrics",
               "terrain", "reward"},
     "provenance": {"ground", "reward"},
     "experiments": {"robot", "gait", "ground", "optim", "tasks", "terrain", "reward", "metrics",
-                    "provenance", "analysis", "model", "sim"},
-    "analysis": set(),
+                    "provenance", "analysis", "model", "sim", "results"},
+    "analysis": {"results"},
     "api": {"gait", "ground", "tasks", "experiments"},
-    "render": {"robot", "signals", "gait", "ground", "model", "sim", "tasks", "analysis"},
+    "render": {"robot", "signals", "gait", "ground", "model", "sim", "tasks", "analysis",
+               "results"},
     "cli": {"api", "robot", "gait", "ground", "model", "tasks", "terrain", "reward", "metrics",
-            "optim", "experiments", "analysis", "provenance", "sim", "control", "render"},
+            "optim", "experiments", "analysis", "provenance", "sim", "control", "render",
+            "results"},
 }
-"""``analysis`` reads results files only; ``optim`` knows nothing of robots; ``metrics``
-knows nothing of the simulator; nothing below ``sim`` touches MuJoCo (checked below); only
-``render`` (and the command that calls it) touches GL (checked below)."""
+"""``analysis`` reads results files only (through ``results``); ``optim`` knows nothing of
+robots; ``metrics`` knows nothing of the simulator; nothing below ``sim`` touches MuJoCo (checked
+below); only ``render`` (and the command that calls it) touches GL (checked below)."""
 
 NO_MUJOCO = ("robot", "signals", "optim", "terrain", "gait", "metrics", "reward", "ground",
-             "analysis")
+             "analysis", "results")
 
 
 GL_MODULES = ("OpenGL", "mujoco.egl", "mujoco.osmesa", "mujoco.glfw", "glfw")

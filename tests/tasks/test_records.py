@@ -7,9 +7,10 @@ import math
 
 import pytest
 
-from tgpso.experiments.records import ROW_COLUMNS, format_row
+from tgpso.experiments.records import ROW_COLUMNS
 from tgpso.gait.params import FIXED_GAIT, GaitParams
 from tgpso.metrics import Metrics
+from tgpso.results.rows import format_row
 from tgpso.reward import RewardResult, failed_reward
 from tgpso.tasks import EVALUATION_COLUMNS, Evaluation, Evaluator
 
@@ -38,6 +39,6 @@ def test_a_failed_record_keeps_the_schema() -> None:
 
 def test_an_unknown_key_is_an_error_not_a_lost_value() -> None:
     row = {c: None for c in ROW_COLUMNS}
-    assert format_row(row).count(",") == len(ROW_COLUMNS) - 1
+    assert format_row(row, ROW_COLUMNS).count(",") == len(ROW_COLUMNS) - 1
     with pytest.raises(ValueError, match=r"unknown key.*speed_kmh"):
-        format_row({**row, "speed_kmh": 1.0})
+        format_row({**row, "speed_kmh": 1.0}, ROW_COLUMNS)

@@ -28,7 +28,7 @@ def parse_floats(text: str, count: int, what: str) -> tuple[float, ...]:
 
 def dumps(obj: Any) -> str:
     """JSON text of ``obj`` with NumPy values converted and non-finite floats as null."""
-    from tgpso.experiments.records import to_jsonable
+    from tgpso.results.files import to_jsonable
 
     return json.dumps(to_jsonable(obj), indent=2, sort_keys=False)
 

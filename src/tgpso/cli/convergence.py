@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
         record = run_convergence(args.terrain, config, nthread=args.workers,
                                  progress=bar.update_to)
     if args.out is not None:
-        from tgpso.experiments.records import write_atomic
+        from tgpso.results.files import write_atomic
 
         write_atomic(args.out, dumps(record) + "\n")
     if args.json:

@@ -8,8 +8,9 @@ resumes to the same bytes (``runner``); 1 or N workers give the same records (``
 
 from tgpso.experiments.config import FIXED, RunConfig, algorithm_names, evaluations_per_iteration
 from tgpso.experiments.executors import InlineExecutor, LocalExecutor, RayExecutor, make_executor
-from tgpso.experiments.records import ROW_COLUMNS, RUN_COLUMNS, format_row, read_rows
+from tgpso.experiments.records import ROW_COLUMNS, RUN_COLUMNS
 from tgpso.experiments.runner import run_optimization
+from tgpso.results.rows import format_row, read_rows
 
 __all__ = [
     "FIXED",

@@ -18,11 +18,11 @@ from typing import Any
 from tgpso.experiments.config import RunConfig, evaluations_per_iteration
 from tgpso.experiments.executors import Executor, make_executor
 from tgpso.experiments.progress import GridTally, Progress, ProgressFn
-from tgpso.experiments.records import json_text, read_json, write_json
 from tgpso.experiments.reuse import ReusingExecutor, known_records
 from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
+from tgpso.results.files import json_text, read_json_object, write_json
 from tgpso.tasks import EvaluatorSettings
 
 
@@ -103,7 +103,7 @@ def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
     wanted = json.loads(json_text(config.to_dict()))
     meta_path = root / "compare.json"
     if meta_path.exists():
-        stored = {k: v for k, v in read_json(meta_path).items() if k in wanted}
+        stored = {k: v for k, v in read_json_object(meta_path).items() if k in wanted}
         if stored != wanted:
             diff = sorted(k for k in wanted if stored.get(k) != wanted[k])
             raise ValueError(f"{root} holds a different comparison (differs in: "

@@ -11,9 +11,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from tgpso.experiments.records import format_row, header_line, write_atomic
 from tgpso.gait.params import FIXED_GAIT, GaitParams
 from tgpso.ground import GroundModel
+from tgpso.results.files import write_atomic
+from tgpso.results.rows import format_row, header_line
 from tgpso.tasks import Evaluator, EvaluatorSettings
 
 CROSS_COLUMNS = ("optimum_of", "evaluated_on", "detected_terrain", "step_length_m",

@@ -43,13 +43,10 @@ from tgpso.experiments.landscape_config import (
     ProgressFn,
 )
 from tgpso.experiments.landscape_run import LandscapeRun
-from tgpso.experiments.records import (
-    GzipAppendLog,
-    json_text,
-    prepare_folder,
-    read_json,
-    write_json,
-)
+from tgpso.provenance import versions
+from tgpso.results.files import json_text, read_json, write_json
+from tgpso.results.resume import prepare_folder
+from tgpso.results.rows import GzipAppendLog
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
 
@@ -83,7 +80,8 @@ class LandscapePaths:
 
 def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bool:
     """Create or check the folder; True if the landscape there is already finished."""
-    header = {"terrain": config.terrain.name, "grid_shape": list(config.grid)}
+    header = {"terrain": config.terrain.name, "grid_shape": list(config.grid),
+              "versions": versions()}
     return prepare_folder(paths.root, paths.config, paths.landscape,
                           json.loads(json_text(config.to_dict())), "landscape", header, resume)
 

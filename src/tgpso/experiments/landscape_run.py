@@ -16,7 +16,8 @@ from tgpso.experiments.executors import Executor
 from tgpso.experiments.landscape_config import FORMAT, LandscapeConfig, ProgressFn
 from tgpso.experiments.landscape_numerics import numerics, numerics_evaluations
 from tgpso.experiments.landscape_polish import Gait, PolishResult, choose_starts, polish_from
-from tgpso.experiments.records import GzipAppendLog, read_rows, write_json
+from tgpso.results.files import write_json
+from tgpso.results.rows import GzipAppendLog, read_rows
 from tgpso.tasks.records import EVALUATION_COLUMNS
 
 __all__ = ["LandscapeRun"]

@@ -31,8 +31,8 @@ from tgpso.experiments.crossterrain import (
     write_cross_terrain,
 )
 from tgpso.experiments.progress import Progress, ProgressFn
-from tgpso.experiments.records import write_json
 from tgpso.ground import resolve_terrain
+from tgpso.results.files import write_json
 from tgpso.tasks import EvaluatorSettings
 from tgpso.terrain.classify import TERRAIN_CLASSES
 

@@ -17,7 +17,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 from tgpso.experiments.executors import Executor, Gait, Record
-from tgpso.experiments.records import RUN_COLUMNS, read_rows
+from tgpso.experiments.records import RUN_COLUMNS
+from tgpso.results.rows import read_rows
 
 __all__ = ["ReusingExecutor", "known_records"]
 

@@ -26,16 +26,13 @@ import numpy as np
 from tgpso.experiments.config import FIXED, RunConfig
 from tgpso.experiments.executors import Executor
 from tgpso.experiments.progress import Progress, ProgressFn
-from tgpso.experiments.records import (
-    AppendLog,
-    json_text,
-    prepare_folder,
-    read_json,
-    read_rows,
-    write_json,
-)
+from tgpso.experiments.records import ROW_COLUMNS
 from tgpso.gait.params import BOUNDS, FIXED_GAIT
 from tgpso.optim import make_optimizer
+from tgpso.provenance import versions
+from tgpso.results.files import json_text, read_json, write_json
+from tgpso.results.resume import prepare_folder
+from tgpso.results.rows import AppendLog, read_rows
 
 CHECKPOINT_FORMAT = 1
 
@@ -111,7 +108,8 @@ def _normalised(config: RunConfig) -> Any:
 def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:
     """Create or check the folder; True if the run there is already finished."""
     summary = {"algorithm": config.algorithm, "terrain": config.terrain.name, "seed": config.seed,
-               "budget": config.effective_budget, "population": config.population}
+               "budget": config.effective_budget, "population": config.population,
+               "versions": versions()}
     return prepare_folder(paths.root, paths.config, paths.result, _normalised(config), "run",
                           summary, resume)
 
@@ -139,7 +137,7 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
     if prepare_run_dir(paths, config, resume):
         return read_json(paths.result)
     search = make_search(config)
-    log = AppendLog(paths.evaluations)
+    log = AppendLog(paths.evaluations, ROW_COLUMNS)
     evaluations = 0
     if paths.checkpoint.exists():
         ck = read_json(paths.checkpoint)

@@ -33,7 +33,6 @@ from tgpso.analysis.landscape_load import read_summary
 from tgpso.analysis.sensitivity_band import SENSITIVITY_FILE
 from tgpso.experiments.landscape_config import DEFAULT_GRID
 from tgpso.experiments.landscape_polish import Gait, Index, polish_from
-from tgpso.experiments.records import json_text, read_json, write_atomic, write_json
 from tgpso.experiments.sensitivity import (
     NOMINAL,
     PARAMETERS,
@@ -45,6 +44,7 @@ from tgpso.experiments.sensitivity import (
 )
 from tgpso.gait.params import BOUNDS, GaitParams
 from tgpso.ground import BekkerWong
+from tgpso.results.files import json_text, read_json, write_atomic, write_json
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.tasks import EvaluatorSettings
 

@@ -11,10 +11,10 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
+from tgpso.results.files import write_atomic
 from tgpso.terrain.classify import TERRAIN_CLASSES, Thresholds
 
 FILE_FORMAT = 1
@@ -86,14 +86,7 @@ def write_thresholds(path: str | os.PathLike[str], thresholds: Thresholds,
     """Write thresholds as JSON, atomically (temporary file in the same folder, then rename)."""
     target = Path(path)
     text = json.dumps(thresholds_to_dict(thresholds, references_m), indent=2) + "\n"
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(target, text)
 
 
 def thresholds_from_dict(record: Mapping[str, object], origin: str = "thresholds") -> Thresholds:
