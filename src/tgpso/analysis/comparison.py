@@ -43,6 +43,7 @@ from tgpso.analysis.tables import (
     write_csv,
 )
 from tgpso.extras import MissingDependencyError
+from tgpso.results.files import write_atomic
 
 __all__ = ["REPORT_FILES", "write_comparison", "write_report"]
 
@@ -103,7 +104,7 @@ def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Seque
                           gap=gap, gap_tolerance=GAP_TOLERANCE, sensitivity=bands)
     report = out_dir / "report.md"
     all_notes = [*results_notes(results_dir, comparison.meta), *notes]
-    report.write_text(render_report(inputs, out_dir, all_notes), encoding="utf-8")
+    write_atomic(report, render_report(inputs, out_dir, all_notes))
     return {**written, **drawn, "report": report}
 
 

@@ -17,9 +17,6 @@ from ``compare.json`` and these two files alone: the report is a function of the
 
 from __future__ import annotations
 
-import csv
-import gzip
-import io
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -34,6 +31,14 @@ from tgpso.analysis.load import (
     load_comparison,
     read_compare_meta,
 )
+from tgpso.results.files import (
+    csv_text,
+    gzip_member,
+    read_csv_dicts,
+    write_atomic,
+    write_bytes_atomic,
+)
+from tgpso.results.layout import DATA_DIR, CompareFolder
 
 __all__ = [
     "BEST_COLUMNS",
@@ -47,7 +52,6 @@ __all__ = [
     "load_dataset",
 ]
 
-DATA_DIR = "data"
 DIGITS = 7
 """Significant digits of the per-evaluation numbers in evaluations.csv.gz."""
 
@@ -67,12 +71,12 @@ _EVENTS = ("stagnation_iterations", "reseed_iterations")
 
 def dataset_paths(results_dir: Path) -> tuple[Path, Path]:
     """(evaluations.csv.gz, runs.csv) of a results folder."""
-    data = Path(results_dir) / DATA_DIR
-    return data / "evaluations.csv.gz", data / "runs.csv"
+    folder = CompareFolder(Path(results_dir))
+    return folder.data_evaluations, folder.data_runs
 
 
 def has_dataset(results_dir: Path) -> bool:
-    return all(p.is_file() for p in dataset_paths(results_dir))
+    return CompareFolder(Path(results_dir)).has_data
 
 
 def _short(value: Any) -> str:
@@ -90,14 +94,6 @@ def _exact(value: Any) -> str:
     if isinstance(value, float):
         return "" if math.isnan(value) else repr(value)
     return _short(value)
-
-
-def _csv_text(columns: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(columns)
-    writer.writerows(rows)
-    return buf.getvalue()
 
 
 def _evaluation_rows(run: Run) -> list[list[str]]:
@@ -121,29 +117,13 @@ def export_dataset(compare_dir: Path) -> tuple[Path, Path]:
     """Write data/evaluations.csv.gz and data/runs.csv from the run folders of a comparison."""
     comparison = load_comparison(compare_dir)
     evaluations, runs = dataset_paths(compare_dir)
-    evaluations.parent.mkdir(parents=True, exist_ok=True)
     ordered = [comparison.runs[(t, a, s)] for t in comparison.terrains
                for a in comparison.algorithms for s in comparison.seeds]
-    text = _csv_text(EVALUATION_DATA_COLUMNS,
-                     [row for run in ordered for row in _evaluation_rows(run)])
-    with evaluations.open("wb") as raw, gzip.GzipFile(filename="", mode="wb", fileobj=raw,
-                                                     mtime=0, compresslevel=9) as gz:
-        gz.write(text.encode("utf-8"))
-    runs.write_text(_csv_text(RUN_DATA_COLUMNS, [_run_row(run) for run in ordered]),
-                    encoding="utf-8")
+    text = csv_text(EVALUATION_DATA_COLUMNS,
+                    [row for run in ordered for row in _evaluation_rows(run)])
+    write_bytes_atomic(evaluations, gzip_member(text))
+    write_atomic(runs, csv_text(RUN_DATA_COLUMNS, [_run_row(run) for run in ordered]))
     return evaluations, runs
-
-
-def _read_csv(path: Path, text: str, columns: Sequence[str]) -> list[dict[str, str]]:
-    try:
-        rows = list(csv.DictReader(io.StringIO(text)))
-    except csv.Error as exc:
-        raise ValueError(f"{path}: not readable CSV ({exc})") from exc
-    missing = [c for c in columns if rows and c not in rows[0]]
-    if not rows or missing:
-        raise ValueError(f"{path}: " + (f"missing column(s) {', '.join(missing)}" if missing
-                                        else "no rows"))
-    return rows
 
 
 def _number(path: Path, key: str, text: str) -> float:
@@ -170,12 +150,8 @@ def _columns(path: Path, rows: Sequence[Mapping[str, str]]) -> dict[str, np.ndar
 
 
 def _read_evaluations(path: Path) -> dict[tuple[str, str, int], dict[str, np.ndarray]]:
-    try:
-        text = gzip.decompress(path.read_bytes()).decode("utf-8")
-    except (OSError, EOFError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: not a readable gzip-compressed CSV ({exc})") from exc
     grouped: dict[tuple[str, str, int], list[dict[str, str]]] = {}
-    for row in _read_csv(path, text, EVALUATION_DATA_COLUMNS):
+    for row in read_csv_dicts(path, EVALUATION_DATA_COLUMNS):
         key = (row["terrain"], row["algorithm"], int(_number(path, "seed", row["seed"])))
         grouped.setdefault(key, []).append(row)
     return {key: _columns(path, rows) for key, rows in grouped.items()}
@@ -204,7 +180,7 @@ def load_dataset(results_dir: Path) -> Comparison:
                              "it is written by tgpso reproduce/compare)")
     columns = _read_evaluations(evaluations_path)
     runs: dict[tuple[str, str, int], Run] = {}
-    for row in _read_csv(runs_path, runs_path.read_text(encoding="utf-8"), RUN_DATA_COLUMNS):
+    for row in read_csv_dicts(runs_path, RUN_DATA_COLUMNS):
         key = (row["terrain"], row["algorithm"], int(_number(runs_path, "seed", row["seed"])))
         if key not in columns:
             raise ValueError(f"{evaluations_path}: no evaluations of run {key}")

@@ -19,10 +19,6 @@ Layout::
 
 from __future__ import annotations
 
-import csv
-import gzip
-import io
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -30,6 +26,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tgpso.results.files import read_csv, read_json_object
+from tgpso.results.layout import EVALUATIONS_FILE, LANDSCAPE_FILE
 
 __all__ = [
     "AXIS_COLUMNS",
@@ -44,8 +43,6 @@ __all__ = [
     "read_summary",
 ]
 
-LANDSCAPE_FILE = "landscape.json"
-EVALUATIONS_FILE = "evaluations.csv.gz"
 GRID, POLISH = "grid", "polish"
 """The phases of a landscape: the full grid, then the local polish from its best points."""
 AXIS_COLUMNS = ("step_length_m", "step_height_m", "step_frequency_hz")
@@ -62,12 +59,9 @@ def read_summary(folder: Path) -> dict[str, Any]:
     path = Path(folder) / LANDSCAPE_FILE
     if not path.is_file():
         raise ValueError(f"{path}: missing file (not a finished tgpso landscape folder)")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: not readable JSON ({exc})") from None
+    data = read_json_object(path)
     for key in ("axes", "grid_shape", "best", "best_grid"):
-        if not isinstance(data, dict) or key not in data:
+        if key not in data:
             raise ValueError(f"{path}: missing {key!r}")
     return data
 
@@ -118,13 +112,7 @@ def _column(name: str, values: list[str]) -> np.ndarray:
 
 
 def _read_rows(path: Path) -> dict[str, np.ndarray]:
-    if not path.is_file():
-        raise ValueError(f"{path}: missing file")
-    try:
-        text = gzip.decompress(path.read_bytes()).decode("utf-8")
-        rows = list(csv.reader(io.StringIO(text)))
-    except (OSError, EOFError, UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"{path}: not a readable gzip-compressed CSV ({exc})") from None
+    rows = read_csv(path)
     if len(rows) < 2:
         raise ValueError(f"{path}: no evaluation rows")
     header, body = rows[0], rows[1:]

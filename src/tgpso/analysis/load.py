@@ -7,14 +7,14 @@ Layout (written by the experiment runner)::
                                                   .../evaluations.csv   one row per evaluation
                                                   .../result.json       best, history, evaluations
 
-Every problem (missing file, bad JSON, missing column, unparsable number, a run filed under the
-wrong folder) raises ``ValueError`` naming the offending path.
+The layout is ``tgpso.results.layout.CompareFolder``'s and the files are read through
+``tgpso.results``.  Every problem (missing file, bad JSON, missing column, unparsable number, a
+run filed under the wrong folder, a folder of another kind) raises ``ValueError`` naming the
+offending path.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -22,6 +22,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tgpso.results.files import read_csv, read_json_object
+from tgpso.results.layout import COMPARE, REPRODUCE, CompareFolder, require_kind
 
 __all__ = [
     "GAIT_COLUMNS",
@@ -126,19 +129,7 @@ class Comparison:
 
 def run_dir(compare_dir: Path, terrain: str, algorithm: str, seed: int) -> Path:
     """The folder of one run inside a comparison folder."""
-    return Path(compare_dir) / "runs" / terrain / algorithm / f"seed{seed}"
-
-
-def _read_json(path: Path) -> dict[str, Any]:
-    if not path.is_file():
-        raise ValueError(f"{path}: missing file")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: not readable JSON ({exc})") from exc
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: expected a JSON object, found {type(data).__name__}")
-    return data
+    return CompareFolder(Path(compare_dir)).run(terrain, algorithm, seed).root
 
 
 def _as_number(text: str) -> float:
@@ -169,13 +160,7 @@ def _parse_column(name: str, values: list[str], path: Path) -> np.ndarray:
 
 
 def _read_evaluations(path: Path) -> dict[str, np.ndarray]:
-    if not path.is_file():
-        raise ValueError(f"{path}: missing file")
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"{path}: not readable CSV ({exc})") from exc
+    rows = read_csv(path)
     if len(rows) < 2:
         raise ValueError(f"{path}: no evaluation rows (need a header and at least one row)")
     header, body = rows[0], rows[1:]
@@ -221,11 +206,11 @@ def load_run(path: Path, terrain: str, algorithm: str, seed: int) -> Run:
     path = Path(path)
     if not path.is_dir():
         raise ValueError(f"{path}: missing run folder")
-    config = _read_json(path / "config.json")
+    config = read_json_object(path / "config.json")
     _check_config(config, path / "config.json",
                   {"terrain": terrain, "algorithm": algorithm, "seed": seed})
     columns = _read_evaluations(path / "evaluations.csv")
-    result = _read_json(path / "result.json")
+    result = read_json_object(path / "result.json")
     best = result.get("best")
     if not isinstance(best, dict) or not isinstance(best.get("reward"), (int, float)):
         raise ValueError(f"{path / 'result.json'}: 'best' must be an object with a numeric "
@@ -273,8 +258,8 @@ def _seeds(meta: Mapping[str, Any], path: Path) -> tuple[int, ...]:
 def read_compare_meta(compare_dir: Path) -> tuple[dict[str, Any], tuple[str, ...],
                                                   tuple[str, ...], tuple[int, ...]]:
     """compare.json of a comparison folder: (meta, terrains, algorithms, seeds)."""
-    meta_path = Path(compare_dir) / "compare.json"
-    meta = _read_json(meta_path)
+    meta_path = CompareFolder(Path(compare_dir)).meta
+    meta = read_json_object(meta_path)
     return (meta, _names(meta, "terrains", meta_path), _names(meta, "algorithms", meta_path),
             _seeds(meta, meta_path))
 
@@ -284,6 +269,7 @@ def load_comparison(compare_dir: Path) -> Comparison:
     compare_dir = Path(compare_dir)
     if not compare_dir.is_dir():
         raise ValueError(f"{compare_dir}: missing comparison folder")
+    require_kind(compare_dir, (COMPARE, REPRODUCE), "the analysis")
     meta, terrains, algorithms, seeds = read_compare_meta(compare_dir)
     runs = {(t, a, s): load_run(run_dir(compare_dir, t, a, s), t, a, s)
             for t in terrains for a in algorithms for s in seeds}

@@ -8,13 +8,14 @@ so ``tgpso report`` rewrites them exactly as ``tgpso reproduce`` first wrote the
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tgpso.results.files import read_csv
 
 __all__ = ["CROSS_TERRAIN_FILE", "cross_terrain_notes", "protocol_note", "results_notes"]
 
@@ -70,11 +71,8 @@ def protocol_note(meta: Mapping[str, Any]) -> str:
 
 
 def _read_cross(path: Path) -> list[dict[str, Any]]:
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"{path}: not readable CSV ({exc})") from exc
+    header, *body = read_csv(path) or [[]]
+    rows = [dict(zip(header, row, strict=False)) for row in body]
     out = []
     for row in rows:
         parsed: dict[str, Any] = dict(row)

@@ -12,10 +12,11 @@ Only sensitivity.json is read; a file that cannot be read is a one-line ValueErr
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from tgpso.results.files import read_json
 
 __all__ = ["SENSITIVITY_COLUMNS", "SENSITIVITY_DIR", "SENSITIVITY_FILE", "band_rows"]
 
@@ -30,9 +31,9 @@ SENSITIVITY_COLUMNS = ("terrain", "parameter", "low", "high", "unit", "nominal_r
 
 def _read(path: Path) -> dict[str, Any]:
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"sensitivity: cannot read {path}: {exc}") from None
+        data = read_json(path)
+    except ValueError as exc:
+        raise ValueError(f"sensitivity: cannot read {exc}") from None
     if not isinstance(data, dict) or "band" not in data:
         raise ValueError(f"sensitivity: {path} is not a tgpso sensitivity file")
     return data

@@ -7,7 +7,6 @@ gait shown is one that was really found, not a mix of medians of L, H and f.
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -16,6 +15,7 @@ import numpy as np
 
 from tgpso.analysis.load import GAIT_COLUMNS, Comparison, Run
 from tgpso.analysis.paper import PAPER_TABLE2, PAPER_TABLE3
+from tgpso.results.files import csv_text, write_atomic
 
 __all__ = [
     "TABLE2_COLUMNS",
@@ -127,10 +127,6 @@ def format_value(value: object) -> str:
 def write_csv(path: Path, columns: Sequence[str], rows: Sequence[Mapping[str, object]]) -> Path:
     """Write rows (dicts) as CSV with a header; missing keys are blank. Returns the path."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(columns)
-        for row in rows:
-            writer.writerow([format_value(row.get(c)) for c in columns])
+    write_atomic(path, csv_text(columns, [[format_value(row.get(c)) for c in columns]
+                                          for row in rows], lineterminator="\r\n"))
     return path

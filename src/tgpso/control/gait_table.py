@@ -14,9 +14,10 @@ Both were made under evaluation protocol 2 (``tasks/protocol.py``);
 checks that they agree).
 
 From results (``gait_table_from_results``): an ``optimize`` run folder (result.json), a folder
-of such run folders, or a ``compare``/``reproduce`` folder (runs/<terrain>/<algorithm>/seed*/);
-each run's best gait is filed under its terrain's class (from its config.json), the best
-reward winning among seeds; TGPSO runs are preferred when a comparison holds several methods.
+of such run folders, or a ``compare``/``reproduce`` folder (runs/<terrain>/<algorithm>/seed*/),
+as ``tgpso.results.runs`` finds and reads them; each run's best gait is filed under its
+terrain's class (from its config.json), the best reward winning among seeds; TGPSO runs are
+preferred when a comparison holds several methods.
 From a TOML file (``gait_table_from_toml``): ``[rock]``, ``[sand]``, ``[clay]`` tables with
 ``step_length_m``, ``step_height_m``, ``step_frequency_hz``, and an optional top-level
 ``source`` string.  Every problem (a missing class among them) is one ValueError line.
@@ -24,7 +25,6 @@ From a TOML file (``gait_table_from_toml``): ``[rock]``, ``[sand]``, ``[clay]`` 
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -33,6 +33,8 @@ from types import MappingProxyType
 from typing import Any
 
 from tgpso.gait.params import GaitParams
+from tgpso.results.layout import RunFolder
+from tgpso.results.runs import finished_runs, read_run
 from tgpso.tomlfile import read_toml
 
 __all__ = ["SOIL_GAITS", "TABLE1_GAITS", "GaitTable", "gait_table_from_results",
@@ -131,33 +133,20 @@ def _gait(record: Mapping[str, Any], where: str) -> GaitParams:
         raise ValueError(f"{where}: {exc}") from None
 
 
-def _read_json(path: Path) -> dict[str, Any]:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ValueError(f"gait table: cannot read {path} ({exc.strerror})") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"gait table: {path} is not valid JSON ({exc.msg})") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"gait table: {path} is not a JSON object")
-    return data
-
-
-def _run(folder: Path) -> tuple[str, str, str, float, GaitParams]:
+def _run(folder: RunFolder) -> tuple[str, str, str, float, GaitParams]:
     """(class, terrain, algorithm, reward, gait) of one optimize run folder."""
-    result = _read_json(folder / "result.json")
-    config = _read_json(folder / "config.json")
-    terrain = config.get("config", {}).get("terrain", {})
-    cls = terrain.get("terrain_class") if isinstance(terrain, dict) else None
+    try:
+        run = read_run(folder)
+    except ValueError as exc:
+        raise ValueError(f"gait table: {exc}") from None
+    cls = run.terrain_class
     if cls not in CLASSES:
-        raise ValueError(f"gait table: {folder / 'config.json'}: terrain has no class "
+        raise ValueError(f"gait table: {folder.config}: terrain has no class "
                          f"(rock, sand or clay), got {cls!r}")
-    best = result.get("best")
-    if not isinstance(best, dict) or not isinstance(best.get("reward"), (int, float)):
-        raise ValueError(f"gait table: {folder / 'result.json'}: no best evaluation with a reward")
-    gait = _gait(best, f"gait table: {folder / 'result.json'}: best")
-    return (str(cls), str(result.get("terrain", terrain.get("name"))),
-            str(result.get("algorithm", "")), float(best["reward"]), gait)
+    if run.reward is None:
+        raise ValueError(f"gait table: {folder.result}: no best evaluation with a reward")
+    gait = _gait(run.best, f"gait table: {folder.result}: best")
+    return str(cls), run.terrain, run.algorithm, run.reward, gait
 
 
 def gait_table_from_results(folder: str | Path) -> GaitTable:
@@ -165,12 +154,7 @@ def gait_table_from_results(folder: str | Path) -> GaitTable:
     root = Path(folder)
     if not root.is_dir():
         raise ValueError(f"gait table: {root} is not a folder of results")
-    if (root / "result.json").is_file():
-        runs = [root]
-    elif (root / "runs").is_dir():
-        runs = sorted(p.parent for p in (root / "runs").glob("*/*/seed*/result.json"))
-    else:
-        runs = sorted(p.parent for p in root.glob("*/result.json"))
+    runs = finished_runs(root)
     if not runs:
         raise ValueError(f"gait table: no optimize results (result.json) in {root}")
     found = [_run(r) for r in runs]

@@ -7,7 +7,6 @@ unfinished one, and starts the rest; a folder holding a different grid is refuse
 
 from __future__ import annotations
 
-import json
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -22,7 +21,7 @@ from tgpso.experiments.reuse import ReusingExecutor, known_records
 from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
-from tgpso.results.files import json_text, read_json_object, write_json
+from tgpso.results.files import as_recorded, read_json_object, write_json
 from tgpso.tasks import EvaluatorSettings
 
 
@@ -100,7 +99,7 @@ def _run_dir(root: Path, run: RunConfig) -> Path:
 
 
 def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
-    wanted = json.loads(json_text(config.to_dict()))
+    wanted = as_recorded(config.to_dict())
     meta_path = root / "compare.json"
     if meta_path.exists():
         stored = {k: v for k, v in read_json_object(meta_path).items() if k in wanted}

@@ -5,7 +5,6 @@ grounds barely differ at one gait, so any terrain-specific optimum comes from th
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -13,7 +12,7 @@ from typing import Any
 
 from tgpso.gait.params import FIXED_GAIT, GaitParams
 from tgpso.ground import GroundModel
-from tgpso.results.files import write_atomic
+from tgpso.results.files import read_csv_dicts, write_atomic
 from tgpso.results.rows import format_row, header_line
 from tgpso.tasks import Evaluator, EvaluatorSettings
 
@@ -25,11 +24,9 @@ _COMPARED = ("speed_mps", "com_z_std_m", "cot", "support_margin")
 
 def optima_from_table2(path: Path) -> dict[str, GaitParams]:
     """Each terrain's optimum gait from a table2.csv written by the analysis."""
-    with path.open(newline="") as fh:
-        return {row["terrain"]: GaitParams(float(row["step_length_m"]),
-                                           float(row["step_height_m"]),
-                                           float(row["step_frequency_hz"]))
-                for row in csv.DictReader(fh)}
+    return {row["terrain"]: GaitParams(float(row["step_length_m"]), float(row["step_height_m"]),
+                                       float(row["step_frequency_hz"]))
+            for row in read_csv_dicts(path)}
 
 
 def cross_evaluations(n_optima: int, n_terrains: int) -> int:

@@ -28,7 +28,6 @@ is no randomness here.
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,7 +43,7 @@ from tgpso.experiments.landscape_config import (
 )
 from tgpso.experiments.landscape_run import LandscapeRun
 from tgpso.provenance import versions
-from tgpso.results.files import json_text, read_json, write_json
+from tgpso.results.files import as_recorded, read_json, write_json
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import GzipAppendLog
 
@@ -83,7 +82,7 @@ def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bo
     header = {"terrain": config.terrain.name, "grid_shape": list(config.grid),
               "versions": versions()}
     return prepare_folder(paths.root, paths.config, paths.landscape,
-                          json.loads(json_text(config.to_dict())), "landscape", header, resume)
+                          as_recorded(config.to_dict()), "landscape", header, resume)
 
 
 def _open_log(paths: LandscapePaths) -> GzipAppendLog:
@@ -122,7 +121,7 @@ def run_landscape(config: LandscapeConfig, out_dir: Path, *, executor: str = "lo
         pool.close()
     polish_s = time.perf_counter() - start - grid_s
     run.evaluate_numerics()
-    summary = {**run.summary(), "config": json.loads(json_text(config.to_dict()))}
+    summary = {**run.summary(), "config": as_recorded(config.to_dict())}
     write_json(paths.landscape, summary)
     paths.checkpoint.unlink(missing_ok=True)
     wall_s = time.perf_counter() - start

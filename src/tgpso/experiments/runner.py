@@ -14,7 +14,6 @@ optimizer (its generator is in the checkpoint) and the simulation are determinis
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -30,7 +29,7 @@ from tgpso.experiments.records import ROW_COLUMNS
 from tgpso.gait.params import BOUNDS, FIXED_GAIT
 from tgpso.optim import make_optimizer
 from tgpso.provenance import versions
-from tgpso.results.files import json_text, read_json, write_json
+from tgpso.results.files import as_recorded, read_json, write_json
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import AppendLog, read_rows
 
@@ -102,7 +101,7 @@ def make_search(config: RunConfig) -> Any:
 
 
 def _normalised(config: RunConfig) -> Any:
-    return json.loads(json_text(config.to_dict()))
+    return as_recorded(config.to_dict())
 
 
 def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:

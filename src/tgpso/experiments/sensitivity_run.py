@@ -44,7 +44,7 @@ from tgpso.experiments.sensitivity import (
 )
 from tgpso.gait.params import BOUNDS, GaitParams
 from tgpso.ground import BekkerWong
-from tgpso.results.files import json_text, read_json, write_atomic, write_json
+from tgpso.results.files import as_recorded, read_json, write_atomic, write_json
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.tasks import EvaluatorSettings
 
@@ -135,7 +135,7 @@ def _source(thresholds: Any) -> str:
 
 
 def _plain(obj: Any) -> Any:
-    return json.loads(json_text(obj))
+    return as_recorded(obj)
 
 
 def nominal_from_landscape(folder: Path, terrain: BekkerWong,

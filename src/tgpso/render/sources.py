@@ -12,14 +12,17 @@ older than a renamed setting) fall back to today's defaults, reported in ``GaitS
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tgpso.analysis.dataset import has_dataset, load_dataset
+from tgpso.analysis.dataset import load_dataset
 from tgpso.analysis.load import load_comparison
 from tgpso.gait.params import FIXED_GAIT, GaitParams
 from tgpso.ground import GroundModel, resolve_terrain
+from tgpso.results.layout import COMPARE, OPTIMIZE, REPRODUCE, CompareFolder, require_kind
+from tgpso.results.runs import read_run
 from tgpso.tasks.gait_task import EvaluatorSettings
 
 __all__ = ["GaitSource", "compare_sources", "run_source"]
@@ -44,27 +47,14 @@ class GaitSource:
     """The evaluator settings to walk and score it with (a results folder's own)."""
 
 
-def _read_json(path: Path) -> dict[str, Any]:
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing file (is {path.parent} an optimize run folder?)"
-                         ) from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path}: not readable JSON ({exc})") from None
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: expected a JSON object")
-    return data
-
-
-def _gait(record: dict[str, Any], where: str) -> GaitParams:
+def _gait(record: Mapping[str, Any], where: str) -> GaitParams:
     try:
         return GaitParams(*(float(record[k]) for k in _GAIT_KEYS))
     except (KeyError, TypeError, ValueError):
         raise ValueError(f"{where}: no gait ({', '.join(_GAIT_KEYS)})") from None
 
 
-def _terrain(name: str, recorded: dict[str, Any] | None, override: GroundModel | None,
+def _terrain(name: str, recorded: Mapping[str, Any] | None, override: GroundModel | None,
              where: str) -> GroundModel:
     if override is not None:
         return override
@@ -97,22 +87,13 @@ def run_source(run_dir: str | Path, terrain: GroundModel | None = None) -> GaitS
     root = Path(run_dir)
     if not root.is_dir():
         raise ValueError(f"--run: {root} is not a folder")
-    result = _read_json(root / "result.json")
-    config = _read_json(root / "config.json")
-    best = result.get("best")
-    if not isinstance(best, dict):
-        raise ValueError(f"{root / 'result.json'}: no 'best' evaluation")
-    raw = config.get("config")
-    inner: dict[str, Any] = raw if isinstance(raw, dict) else {}
-    recorded = inner.get("terrain") if isinstance(inner.get("terrain"), dict) else None
-    name = str(result.get("terrain") or config.get("terrain") or "")
-    ground = _terrain(name, recorded, terrain, str(root / "config.json"))
-    label = f"{result.get('algorithm', '?')} seed {result.get('seed', '?')} best"
-    reward = best.get("reward")
-    settings, note = _recorded_settings(inner.get("evaluator"))
-    return GaitSource(label, ground, _gait(best, str(root / "result.json")),
-                      float(reward) if isinstance(reward, (int, float)) else None,
-                      note, str(result.get("algorithm", "")), settings)
+    require_kind(root, (OPTIMIZE,), "--run")
+    run = read_run(root)
+    ground = _terrain(run.terrain, run.terrain_params, terrain, str(run.folder.config))
+    label = f"{run.algorithm or '?'} seed {'?' if run.seed is None else run.seed} best"
+    settings, note = _recorded_settings(run.evaluator)
+    return GaitSource(label, ground, _gait(run.best, str(run.folder.result)), run.reward,
+                      note, run.algorithm, settings)
 
 
 def compare_sources(compare_dir: str | Path, terrain_name: str | None = None,
@@ -120,10 +101,11 @@ def compare_sources(compare_dir: str | Path, terrain_name: str | None = None,
     """The fixed gait and each method's best (over seeds, by reward) on one terrain of a
     comparison folder (default its first terrain), in the comparison's method order."""
     root = Path(compare_dir)
-    if not (root / "compare.json").is_file():
+    if require_kind(root, (COMPARE, REPRODUCE), "--compare") is None:
         raise ValueError(f"--compare: {root} has no compare.json (not a compare/reproduce "
                          "folder)")
-    comparison = load_comparison(root) if (root / "runs").is_dir() or not has_dataset(root) \
+    folder = CompareFolder(root)
+    comparison = load_comparison(root) if folder.runs.is_dir() or not folder.has_data \
         else load_dataset(root)
     name = terrain_name or comparison.terrains[0]
     if name not in comparison.terrains:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "as_recorded",
     "csv_text",
     "gzip_member",
     "json_text",
@@ -61,6 +62,12 @@ def to_jsonable(value: Any) -> Any:
 def json_text(obj: Any) -> str:
     """The text of a results JSON file: sorted keys, indent 1, a final newline."""
     return json.dumps(to_jsonable(obj), indent=1, sort_keys=True, allow_nan=False) + "\n"
+
+
+def as_recorded(obj: Any) -> Any:
+    """``obj`` as a results JSON file gives it back (tuples as lists, non-finite as None): what
+    a stored configuration is compared with."""
+    return json.loads(json_text(obj))
 
 
 def _temporary(path: Path) -> tuple[int, Path]:
