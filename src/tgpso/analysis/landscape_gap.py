@@ -24,13 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from tgpso.analysis.landscape_load import LANDSCAPE_FILE, read_summary
+from tgpso.analysis.landscape_load import read_summary
 from tgpso.analysis.load import Comparison
+from tgpso.results.layout import LANDSCAPE_DIR, CompareFolder
 
 __all__ = ["GAP_COLUMNS", "GAP_FILE", "GAP_TOLERANCE", "LANDSCAPE_DIR", "Reference",
            "gap_rows", "read_references"]
 
-LANDSCAPE_DIR = "landscape"
 GAP_FILE = "gap.csv"
 GAP_TOLERANCE = 0.005
 """A run is 'at the optimum' when its gap is at most this fraction of the reference reward."""
@@ -83,11 +83,11 @@ def read_references(results_dir: Path, comparison: Comparison) -> dict[str, Refe
     """The reference optimum of every terrain of ``comparison`` that has a landscape folder."""
     out: dict[str, Reference] = {}
     for number, terrain in enumerate(comparison.terrains):
-        folder = Path(results_dir) / LANDSCAPE_DIR / terrain
-        if not (folder / LANDSCAPE_FILE).is_file():
+        folder = CompareFolder(Path(results_dir)).landscape(terrain)
+        if not folder.summary.is_file():
             continue
-        summary = read_summary(folder)
-        path = folder / LANDSCAPE_FILE
+        summary = read_summary(folder.root)
+        path = folder.summary
         if summary.get("terrain") != terrain:
             raise ValueError(f"{path}: a landscape of {summary.get('terrain')!r}, filed under "
                              f"{terrain!r}")

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from tgpso.results.files import read_csv, read_json_object
-from tgpso.results.layout import COMPARE, REPRODUCE, CompareFolder, require_kind
+from tgpso.results.layout import COMPARE, REPRODUCE, CompareFolder, RunFolder, require_kind
 
 __all__ = [
     "GAIT_COLUMNS",
@@ -206,14 +206,15 @@ def load_run(path: Path, terrain: str, algorithm: str, seed: int) -> Run:
     path = Path(path)
     if not path.is_dir():
         raise ValueError(f"{path}: missing run folder")
-    config = read_json_object(path / "config.json")
-    _check_config(config, path / "config.json",
+    folder = RunFolder(path)
+    config = read_json_object(folder.config)
+    _check_config(config, folder.config,
                   {"terrain": terrain, "algorithm": algorithm, "seed": seed})
-    columns = _read_evaluations(path / "evaluations.csv")
-    result = read_json_object(path / "result.json")
+    columns = _read_evaluations(folder.evaluations)
+    result = read_json_object(folder.result)
     best = result.get("best")
     if not isinstance(best, dict) or not isinstance(best.get("reward"), (int, float)):
-        raise ValueError(f"{path / 'result.json'}: 'best' must be an object with a numeric "
+        raise ValueError(f"{folder.result}: 'best' must be an object with a numeric "
                          "'reward'")
     declared = result.get("evaluations")
     if isinstance(declared, int) and declared != len(columns["eval_index"]):
@@ -222,11 +223,11 @@ def load_run(path: Path, terrain: str, algorithm: str, seed: int) -> Run:
     try:
         history = np.asarray(result.get("history", []), dtype=float).reshape(-1)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{path / 'result.json'}: 'history' is not a list of numbers") from exc
+        raise ValueError(f"{folder.result}: 'history' is not a list of numbers") from exc
     return Run(terrain=terrain, algorithm=algorithm, seed=seed, path=path, config=config,
                columns=columns, best=_numeric_fields(best), history=history,
                stop_reason=str(result.get("stop_reason", "")),
-               events=_events(result.get("events"), path / "result.json"))
+               events=_events(result.get("events"), folder.result))
 
 
 def _events(raw: object, path: Path) -> dict[str, tuple[int, ...]]:

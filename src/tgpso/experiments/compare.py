@@ -1,8 +1,9 @@
 """A grid of runs (terrains x algorithms x seeds), resumable as a whole, then the analysis.
 
-Layout: COMPARE_DIR/compare.json and COMPARE_DIR/runs/<terrain>/<algorithm>/seed<k>/ (one run
-folder each, see ``runner``).  Re-running with ``resume`` skips finished runs, resumes the
-unfinished one, and starts the rest; a folder holding a different grid is refused.
+Layout (``tgpso.results.layout.CompareFolder``): COMPARE_DIR/compare.json and
+COMPARE_DIR/runs/<terrain>/<algorithm>/seed<k>/ (one run folder each, see ``runner``).
+Re-running with ``resume`` skips finished runs, resumes the unfinished one, and starts the rest;
+a folder holding a different grid is refused.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from tgpso.experiments.runner import evaluations_done, run_optimization
 from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
 from tgpso.results.files import as_recorded, read_json_object, write_json
+from tgpso.results.layout import CompareFolder, RunFolder
 from tgpso.tasks import EvaluatorSettings
 
 
@@ -85,22 +87,18 @@ class CompareConfig:
         }
 
 
-def run_dir(root: Path, terrain: str, algorithm: str, seed: int) -> Path:
-    return root / "runs" / terrain / algorithm / f"seed{seed}"
-
-
 def run_label(run: RunConfig) -> str:
     """A run's name in progress displays: terrain/algorithm/seed<k>."""
     return f"{run.terrain.name}/{run.algorithm}/seed{run.seed}"
 
 
 def _run_dir(root: Path, run: RunConfig) -> Path:
-    return run_dir(root, run.terrain.name, run.algorithm, run.seed)
+    return CompareFolder(root).run(run.terrain.name, run.algorithm, run.seed).root
 
 
 def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
     wanted = as_recorded(config.to_dict())
-    meta_path = root / "compare.json"
+    meta_path = CompareFolder(root).meta
     if meta_path.exists():
         stored = {k: v for k, v in read_json_object(meta_path).items() if k in wanted}
         if stored != wanted:
@@ -163,8 +161,8 @@ def _run_all(runs: Sequence[RunConfig], root: Path, pool: Executor, tally: GridT
         # (TGPSO for its no-reseed ablation, until the first re-seed): reuse, same bits
         siblings = [_run_dir(root, r) for r in runs
                     if r.seed == run.seed and r.algorithm != run.algorithm]
-        known = known_records(d / "evaluations.csv" for d in siblings
-                              if (d / "result.json").is_file())
+        known = known_records(RunFolder(d).evaluations for d in siblings
+                              if RunFolder(d).finished)
         result = run_optimization(run, _run_dir(root, run), ReusingExecutor(pool, known),
                                   resume=True, progress=_stoppable(tally.run_hook(label), stop),
                                   label=label)

@@ -7,7 +7,8 @@ included; default 16 x 11 x 16 over L 0-0.3 m, H 0-0.2 m, f 0.5-2 Hz), evaluated
 evaluation of the grid and the polish (``landscape_polish``); ``polish_gain`` is its reward
 minus the best grid point's.  Local maxima follow ``tgpso.analysis.landscape_maxima``.
 
-Files in the folder (``tgpso.analysis.landscape_load`` reads them back):
+Files in the folder (``tgpso.results.layout.LandscapeFolder``; ``tgpso.analysis.landscape_load``
+reads them back):
 
 - ``config.json``         the configuration a resume must match, and the versions;
 - ``evaluations.csv.gz``  one row per evaluation, appended (one gzip member per chunk or
@@ -29,11 +30,9 @@ is no randomness here.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tgpso.analysis.landscape_load import EVALUATIONS_FILE, LANDSCAPE_FILE
 from tgpso.experiments.executors import make_executor
 from tgpso.experiments.landscape_config import (
     COLUMNS,
@@ -44,48 +43,22 @@ from tgpso.experiments.landscape_config import (
 from tgpso.experiments.landscape_run import LandscapeRun
 from tgpso.provenance import versions
 from tgpso.results.files import as_recorded, read_json, write_json
+from tgpso.results.layout import LandscapeFolder
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import GzipAppendLog
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
 
 
-@dataclass(frozen=True)
-class LandscapePaths:
-    """The files of a landscape folder."""
-
-    root: Path
-
-    @property
-    def config(self) -> Path:
-        return self.root / "config.json"
-
-    @property
-    def evaluations(self) -> Path:
-        return self.root / EVALUATIONS_FILE
-
-    @property
-    def checkpoint(self) -> Path:
-        return self.root / "checkpoint.json"
-
-    @property
-    def landscape(self) -> Path:
-        return self.root / LANDSCAPE_FILE
-
-    @property
-    def timing(self) -> Path:
-        return self.root / "timing.json"
-
-
-def _prepare(paths: LandscapePaths, config: LandscapeConfig, resume: bool) -> bool:
+def _prepare(paths: LandscapeFolder, config: LandscapeConfig, resume: bool) -> bool:
     """Create or check the folder; True if the landscape there is already finished."""
     header = {"terrain": config.terrain.name, "grid_shape": list(config.grid),
               "versions": versions()}
-    return prepare_folder(paths.root, paths.config, paths.landscape,
+    return prepare_folder(paths.root, paths.config, paths.summary,
                           as_recorded(config.to_dict()), "landscape", header, resume)
 
 
-def _open_log(paths: LandscapePaths) -> GzipAppendLog:
+def _open_log(paths: LandscapeFolder) -> GzipAppendLog:
     """The data file cut back to its last checkpoint (rows after it are evaluated again).
 
     Without a checkpoint (a crash before the first, or a finished folder whose landscape.json
@@ -106,10 +79,10 @@ def run_landscape(config: LandscapeConfig, out_dir: Path, *, executor: str = "lo
 
     ``executor``, ``workers`` and ``address`` choose where the grid and the polish run
     (``make_executor``); they never change the files."""
-    paths = LandscapePaths(Path(out_dir))
+    paths = LandscapeFolder(Path(out_dir))
     if _prepare(paths, config, resume):
         paths.checkpoint.unlink(missing_ok=True)  # left by a crash after the last write
-        return read_json(paths.landscape)
+        return read_json(paths.summary)
     run = LandscapeRun(config, _open_log(paths), paths.checkpoint, progress)
     start = time.perf_counter()
     pool = make_executor(executor, config.terrain, config.evaluator, workers, address)
@@ -122,7 +95,7 @@ def run_landscape(config: LandscapeConfig, out_dir: Path, *, executor: str = "lo
     polish_s = time.perf_counter() - start - grid_s
     run.evaluate_numerics()
     summary = {**run.summary(), "config": as_recorded(config.to_dict())}
-    write_json(paths.landscape, summary)
+    write_json(paths.summary, summary)
     paths.checkpoint.unlink(missing_ok=True)
     wall_s = time.perf_counter() - start
     write_json(paths.timing, {

@@ -1,6 +1,6 @@
 """One optimisation run: ask -> evaluate (executor) -> log rows -> tell -> checkpoint.
 
-Files in the run folder:
+Files in the run folder (``tgpso.results.layout.RunFolder``):
 - config.json       the configuration (what a resume must match) and the versions;
 - evaluations.csv   one row per evaluation, appended and fsynced before the checkpoint;
 - checkpoint.json   optimizer state + how many rows/bytes of evaluations.csv it covers,
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -30,35 +29,11 @@ from tgpso.gait.params import BOUNDS, FIXED_GAIT
 from tgpso.optim import make_optimizer
 from tgpso.provenance import versions
 from tgpso.results.files import as_recorded, read_json, write_json
+from tgpso.results.layout import RunFolder
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import AppendLog, read_rows
 
 CHECKPOINT_FORMAT = 1
-
-
-@dataclass(frozen=True)
-class RunPaths:
-    root: Path
-
-    @property
-    def config(self) -> Path:
-        return self.root / "config.json"
-
-    @property
-    def evaluations(self) -> Path:
-        return self.root / "evaluations.csv"
-
-    @property
-    def checkpoint(self) -> Path:
-        return self.root / "checkpoint.json"
-
-    @property
-    def result(self) -> Path:
-        return self.root / "result.json"
-
-    @property
-    def timing(self) -> Path:
-        return self.root / "timing.json"
 
 
 class FixedGait:
@@ -104,7 +79,7 @@ def _normalised(config: RunConfig) -> Any:
     return as_recorded(config.to_dict())
 
 
-def prepare_run_dir(paths: RunPaths, config: RunConfig, resume: bool) -> bool:
+def prepare_run_dir(paths: RunFolder, config: RunConfig, resume: bool) -> bool:
     """Create or check the folder; True if the run there is already finished."""
     summary = {"algorithm": config.algorithm, "terrain": config.terrain.name, "seed": config.seed,
                "budget": config.effective_budget, "population": config.population,
@@ -117,7 +92,7 @@ def evaluations_done(out_dir: Path, config: RunConfig) -> int:
     """Evaluations a run folder already holds, as a resume will count them: the whole budget
     once finished, the checkpointed ones of a partial run (rows after the checkpoint are
     evaluated again), 0 for a new run."""
-    paths = RunPaths(Path(out_dir))
+    paths = RunFolder(Path(out_dir))
     if paths.result.exists():
         return config.effective_budget
     if paths.checkpoint.exists():
@@ -132,7 +107,7 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
 
     ``progress`` (if given) gets this run's ``Progress`` (``done`` of its budget, with
     ``label``) once at the start and after every batch; a finished run reports nothing."""
-    paths = RunPaths(Path(out_dir))
+    paths = RunFolder(Path(out_dir))
     if prepare_run_dir(paths, config, resume):
         return read_json(paths.result)
     search = make_search(config)
@@ -178,7 +153,7 @@ def _shown(best_reward: float) -> float:
     return best_reward if math.isfinite(best_reward) else math.nan
 
 
-def _result(config: RunConfig, paths: RunPaths, search: Any) -> dict[str, Any]:
+def _result(config: RunConfig, paths: RunFolder, search: Any) -> dict[str, Any]:
     rows = read_rows(paths.evaluations)
     best = min(rows, key=lambda r: (r["fitness"], r["eval_index"]))
     return {

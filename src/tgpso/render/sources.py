@@ -116,7 +116,7 @@ def compare_sources(compare_dir: str | Path, terrain_name: str | None = None,
     if isinstance(params, list) and len(params) == len(comparison.terrains):
         recorded = params[comparison.terrains.index(name)]
     ground = _terrain(name, recorded if isinstance(recorded, dict) else None, terrain,
-                      str(root / "compare.json"))
+                      str(folder.meta))
     settings, note = _recorded_settings(comparison.meta.get("evaluator"))
     sources = []
     if "fixed" not in comparison.algorithms:

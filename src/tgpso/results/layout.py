@@ -32,6 +32,7 @@ __all__ = [
     "EVALUATIONS_FILE",
     "KINDS",
     "LANDSCAPE",
+    "LANDSCAPE_DIR",
     "LANDSCAPE_FILE",
     "OPTIMIZE",
     "REPRODUCE",
@@ -53,6 +54,8 @@ holds the optimize runs a course's gait table is made from)."""
 
 DATA_DIR = "data"
 """A comparison's compact per-run data (what its report is computed from)."""
+LANDSCAPE_DIR = "landscape"
+"""Where a compare or reproduce folder keeps each terrain's reference landscape."""
 LANDSCAPE_FILE = "landscape.json"
 EVALUATIONS_FILE = "evaluations.csv.gz"
 """A landscape folder's summary and data file."""
@@ -139,7 +142,7 @@ class CompareFolder:
 
     def landscape(self, terrain: str) -> LandscapeFolder:
         """The reference landscape of one terrain kept beside the comparison (if any)."""
-        return LandscapeFolder(self.root / "landscape" / terrain)
+        return LandscapeFolder(self.root / LANDSCAPE_DIR / terrain)
 
 
 @dataclass(frozen=True)
