@@ -45,8 +45,8 @@ ALLOWED: dict[str, set[str]] = {
                     "provenance", "analysis", "model", "sim", "results"},
     "analysis": {"results"},
     "api": {"gait", "ground", "tasks", "experiments"},
-    "render": {"robot", "signals", "gait", "ground", "model", "sim", "tasks", "analysis",
-               "results"},
+    # render draws recorded runs, or asks tasks to walk a gait: it simulates nothing itself
+    "render": {"robot", "gait", "ground", "tasks", "analysis", "results"},
     "cli": {"api", "robot", "gait", "ground", "model", "tasks", "terrain", "reward", "metrics",
             "optim", "experiments", "analysis", "provenance", "sim", "control", "render",
             "results"},
@@ -105,6 +105,14 @@ def test_only_render_touches_gl() -> None:
     for path in MODULES:
         if _unit(path) != "render":
             assert "Renderer(" not in path.read_text(), f"{path.relative_to(SRC)} renders"
+
+
+def test_render_simulates_nothing() -> None:
+    """Render reads recorded runs or asks ``tasks.walk`` for one; the evaluator and the
+    simulator are the tasks' (``sim`` is not among render's units above)."""
+    for path in MODULES:
+        if _unit(path) == "render":
+            assert "tgpso.tasks.evaluate" not in _imports(path), path.name
 
 
 def test_the_package_face_imports_nothing_heavy() -> None:

@@ -1,9 +1,8 @@
 """A gait walked for the camera: the evaluation the numbers come from, and what to draw.
 
-The walk is the gait task's own rollout (same settling, ramp-in and scoring as
-``tgpso evaluate``), recorded step by step: qpos, the measured foot forces, the soil state.
-It lasts at least the protocol's walk of the gait and is scored over the protocol's window,
-so the caption's scores equal ``tgpso evaluate``'s; a longer clip just walks on.
+The walking itself is the task's (``tgpso.tasks.walk``: the gait task's own rollout, recorded
+step by step, scored like ``tgpso evaluate``); here it becomes what the renderer takes: qpos,
+the overlays (measured foot forces, soil footprints) and a caption per instant.
 """
 
 from __future__ import annotations
@@ -17,9 +16,8 @@ import numpy as np
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.render.overlays import Overlays
-from tgpso.sim.recording import Recording, Trace
-from tgpso.tasks.evaluate import Evaluator
-from tgpso.tasks.gait_task import Evaluation, EvaluatorSettings, score
+from tgpso.tasks import walk as tasks_walk
+from tgpso.tasks.gait_task import Evaluation, EvaluatorSettings
 
 __all__ = ["Walk", "record_walk", "record_walks", "walk_captions"]
 
@@ -35,46 +33,25 @@ class Walk:
     overlays: Overlays
     dt_s: float
 
+    @classmethod
+    def of(cls, recorded: tasks_walk.RecordedWalk) -> Walk:
+        """What the camera needs of a walk the task recorded."""
+        overlays = Overlays(foot_force_n=recorded.foot_force_n,
+                            ground_state=recorded.ground_state,
+                            pad_radius_m=recorded.pad_radius_m)
+        return cls(recorded.evaluation, recorded.model, recorded.qpos, overlays, recorded.dt_s)
+
 
 def record_walk(terrain: GroundModel, gait: GaitParams, seconds: float,
                 settings: EvaluatorSettings | None = None) -> Walk:
-    """Walk ``gait`` on ``terrain`` for max(seconds, its protocol walk) and score it.
-
-    ValueError when the robot cannot even stand on the terrain or diverges at once."""
-    return record_walks(terrain, [gait], seconds, settings)[0]
+    """Walk ``gait`` on ``terrain`` for max(seconds, its protocol walk) (``tasks.walk``)."""
+    return Walk.of(tasks_walk.record_walk(terrain, gait, seconds, settings))
 
 
 def record_walks(terrain: GroundModel, gaits: Sequence[GaitParams], seconds: float,
                  settings: EvaluatorSettings | None = None) -> list[Walk]:
     """``record_walk`` for several gaits on one terrain (one scene, one batch of rollouts)."""
-    settings = settings or EvaluatorSettings()
-    with Evaluator(terrain, settings, nthread=1,
-                   recording=Recording(qpos=True, ground_state=True)) as ev:
-        if ev.sim.settle_failure:
-            raise ValueError(f"render: the robot cannot stand on {terrain.name}: "
-                             f"{ev.sim.settle_failure}")
-        n_steps = max(round(seconds / ev.dt_s), *(ev.n_steps(g) for g in gaits))
-        controls, errors = ev.controls(list(gaits), n_steps)
-        out = ev.sim.open_loop(controls)
-        traces = [ev.sim.trace(out, b, errors[b]) for b in range(len(gaits))]
-        evaluations = [score(g, terrain, t.signals, t.failure, settings, ev.robot)
-                       for g, t in zip(gaits, traces, strict=True)]
-        model = ev.sim.scene.model
-        pad = ev.robot.leg.pad_radius_m
-    return [_walk(e, t, model, pad) for e, t in zip(evaluations, traces, strict=True)]
-
-
-def _walk(evaluation: Evaluation, trace: Trace, model: mujoco.MjModel, pad_m: float) -> Walk:
-    if trace.qpos is None or trace.ground_state is None:
-        raise RuntimeError("render: the simulator did not record qpos and ground state")
-    finite = np.isfinite(trace.qpos).all(axis=1)
-    n = len(finite) if finite.all() else int(np.argmin(finite))
-    if n == 0:
-        raise ValueError(f"render: the walk diverged at once ({evaluation.reward.failure_reason})")
-    forces = trace.signals.foot_force_n[:n].copy() if trace.signals is not None else None
-    overlays = Overlays(foot_force_n=forces, ground_state=trace.ground_state[:n],
-                        pad_radius_m=pad_m)
-    return Walk(evaluation, model, trace.qpos[:n], overlays, float(model.opt.timestep))
+    return [Walk.of(w) for w in tasks_walk.record_walks(terrain, gaits, seconds, settings)]
 
 
 def _recent_speed_mps(x_m: np.ndarray, row: int, rows_back: int, dt_s: float) -> float:
