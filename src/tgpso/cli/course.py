@@ -1,6 +1,7 @@
 """`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml`: walk a course.
 
-Thin: parse -> course, gait table, thresholds, settings -> ``tgpso.tasks.course`` -> print.
+Thin: parse -> course, gait table, thresholds, settings -> ``tgpso.tasks.course`` (and, with
+``--compare``, the rivals of ``tgpso.tasks.course_strategies``) -> print.
 """
 
 from __future__ import annotations
@@ -56,32 +57,21 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
-    from tgpso.control.gait_table import (
-        SOIL_GAITS,
-        TABLE1_GAITS,
-        GaitTable,
-        gait_table_from_results,
-        gait_table_from_toml,
-    )
-    from tgpso.gait.params import FIXED_GAIT
+    from tgpso.control.gait_table import gait_table_from_results, gait_table_from_toml
+    from tgpso.tasks.course_strategies import FIXED, FIXED_TABLE, default_table
 
     strategy = args.strategy
     if args.gaits is not None and strategy != "adaptive":
         raise UsageError("--gaits needs --strategy adaptive (the table is what it adapts with)")
-    if strategy == "fixed":
-        return "fixed", GaitTable.uniform(FIXED_GAIT, "fixed gait everywhere: L 0.18 m, "
-                                          "H 0.07 m, f 1.0 Hz (the paper's 'Based', SPEC 2)")
+    if strategy == FIXED:
+        return FIXED, FIXED_TABLE
     if strategy.lower().endswith(".toml"):
         return "adaptive", gait_table_from_toml(strategy)
     if strategy != "adaptive":
         raise UsageError(f"--strategy: {strategy!r} is not adaptive, fixed or a .toml gait table")
     if args.gaits is not None:
         return "adaptive", gait_table_from_results(args.gaits)
-    return "adaptive", SOIL_GAITS if _has_soil(course) else TABLE1_GAITS
-
-
-def _has_soil(course: Any) -> bool:
-    return any(not g.uses_rigid_contact for g, _ in course.segments)
+    return "adaptive", default_table(course)
 
 
 def _thresholds(text: str, course: Any) -> Any:
@@ -90,11 +80,12 @@ def _thresholds(text: str, course: Any) -> Any:
         ROBOT_TABLE1_THRESHOLDS,
         robot_thresholds,
     )
+    from tgpso.tasks.course_strategies import has_soil
     from tgpso.terrain.thresholds import read_thresholds
 
     named = {"table1": ROBOT_TABLE1_THRESHOLDS, "soil": ROBOT_SOIL_THRESHOLDS}
     if text == "auto":
-        return robot_thresholds(_has_soil(course))
+        return robot_thresholds(has_soil(course))
     if text in named:
         return named[text]
     if not text.endswith(".json"):
@@ -126,11 +117,11 @@ def _check_args(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from tgpso.control.adaptive import AdaptiveSettings
-    from tgpso.control.gait_table import GaitTable
     from tgpso.ground.courses import parse_course
     from tgpso.model.scene import PhysicsSettings
     from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
-    from tgpso.tasks.course_records import comparison_row, course_record
+    from tgpso.tasks.course_records import course_record
+    from tgpso.tasks.course_strategies import comparison_rows, walk_rivals
 
     _check_args(args)
     course = parse_course(args.course)
@@ -143,20 +134,12 @@ def run(args: argparse.Namespace) -> int:
         if sim.settle_failure:
             raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
         result = walk_course(sim, course, table, adaptive, settings, strategy)
-        others = []
-        if args.compare:
-            from tgpso.gait.params import FIXED_GAIT
-
-            rivals = [("fixed", GaitTable.uniform(FIXED_GAIT, "fixed gait everywhere"))]
-            rivals += [(f"{c}-optimum", GaitTable.uniform(table.gait_for(c),
-                                                          f"{c} optimum everywhere"))
-                       for c in ("rock", "sand", "clay")]
-            others = [walk_course(sim, course, t, adaptive, settings, name)
-                      for name, t in rivals if not (strategy == "fixed" and name == "fixed")]
+        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy)
+                  if args.compare else [])
         model = sim.scene.model
     record = course_record(result)
     if args.compare:
-        record["comparison"] = [comparison_row(r) for r in (result, *others)]
+        record["comparison"] = comparison_rows(result, rivals)
     if args.plot:
         from tgpso.analysis.course_figure import plot_course
 
