@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import json
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
+from tgpso.analysis.dataset import load_dataset
 from tgpso.analysis.load import load_comparison
 from tgpso.results.layout import (
     COMPARE,
@@ -70,10 +72,11 @@ def test_another_kind_is_refused_in_one_line() -> None:
     assert kind_phrase(LANDSCAPE) == "a landscape folder"
 
 
-def test_the_analysis_names_the_kind_it_was_given() -> None:
+@pytest.mark.parametrize("load", [load_comparison, load_dataset])
+def test_the_analysis_names_the_kind_it_was_given(load: Callable[[Path], object]) -> None:
     with pytest.raises(ValueError, match="is a course folder; the analysis takes a compare or "
                                          "reproduce folder"):
-        load_comparison(GAITS)
+        load(GAITS)
 
 
 def test_the_layout_of_a_comparison() -> None:

@@ -38,7 +38,7 @@ from tgpso.results.files import (
     write_atomic,
     write_bytes_atomic,
 )
-from tgpso.results.layout import DATA_DIR, CompareFolder
+from tgpso.results.layout import COMPARE, DATA_DIR, REPRODUCE, CompareFolder, require_kind
 
 __all__ = [
     "BEST_COLUMNS",
@@ -172,6 +172,7 @@ def load_dataset(results_dir: Path) -> Comparison:
     results_dir = Path(results_dir)
     if not results_dir.is_dir():
         raise ValueError(f"{results_dir}: missing results folder")
+    require_kind(results_dir, (COMPARE, REPRODUCE), "the analysis")
     meta, terrains, algorithms, seeds = read_compare_meta(results_dir)
     evaluations_path, runs_path = dataset_paths(results_dir)
     for path in (evaluations_path, runs_path):

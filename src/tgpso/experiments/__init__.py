@@ -1,6 +1,7 @@
 """Experiments: run configurations, where evaluations run (inline, process pool, Ray), the
 resumable optimisation runner, comparisons over terrains x algorithms x seeds, the paper's
-reproduction, the calibration survey, the throughput benchmark, and results files.
+reproduction, the calibration survey and the throughput benchmark; their files are read and
+written through ``tgpso.results``.
 
 Every file a run writes is a deterministic function of its configuration; an interrupted run
 resumes to the same bytes (``runner``); 1 or N workers give the same records (``executors``).
