@@ -26,7 +26,7 @@ FACE = "tgpso"
 """The unit of ``tgpso/__init__.py``, the package face."""
 
 NO_MUJOCO = ("robot", "signals", "optim", "terrain", "gait", "metrics", "reward", "ground",
-             "analysis")
+             "analysis", "results")
 """``analysis`` reads results files only; ``optim`` knows nothing of robots; ``metrics``
 knows nothing of the simulator; nothing below ``sim`` touches MuJoCo."""
 
@@ -327,6 +327,14 @@ def test_only_render_touches_gl() -> None:
     for path in MODULES:
         if _unit(path).split(".")[0] != "render":
             assert "Renderer(" not in path.read_text(), f"{path.relative_to(SRC)} renders"
+
+
+def test_render_simulates_nothing() -> None:
+    """Render reads recorded runs or asks ``tasks.walk`` for one; the evaluator and the
+    simulator are the tasks' (``sim`` is not among render's units above)."""
+    for path in MODULES:
+        if _unit(path) == "render":
+            assert "tgpso.tasks.evaluate" not in imports(path), path.name
 
 
 def test_the_package_face_imports_nothing_heavy() -> None:

@@ -1,6 +1,7 @@
 """`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml`: walk a course.
 
-Thin: parse -> course, gait table, thresholds, settings -> ``tgpso.tasks.course`` -> print.
+Thin: parse -> course, gait table, thresholds, settings -> ``tgpso.tasks.course`` (and, with
+``--compare``, the rivals of ``tgpso.tasks.course_strategies``) -> print.
 """
 
 from __future__ import annotations
@@ -62,41 +63,31 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
-    from tgpso.control.gait_table import (
-        SOIL_GAITS,
-        TABLE1_GAITS,
-        GaitTable,
-        gait_table_from_results,
-        gait_table_from_toml,
-    )
-    from tgpso.gait.params import FIXED_GAIT
+    from tgpso.control.gait_table import gait_table_from_results, gait_table_from_toml
+    from tgpso.tasks.course_strategies import FIXED, FIXED_TABLE, default_table
 
     strategy = args.strategy
     if args.gaits is not None and strategy != "adaptive":
         raise UsageError("--gaits needs --strategy adaptive (the table is what it adapts with)")
-    if strategy == "fixed":
-        return "fixed", GaitTable.uniform(FIXED_GAIT, "fixed gait everywhere: L 0.18 m, "
-                                          "H 0.07 m, f 1.0 Hz (the paper's 'Based', SPEC 2)")
+    if strategy == FIXED:
+        return FIXED, FIXED_TABLE
     if strategy.lower().endswith(".toml"):
         return "adaptive", gait_table_from_toml(strategy)
     if strategy != "adaptive":
         raise UsageError(f"--strategy: {strategy!r} is not adaptive, fixed or a .toml gait table")
     if args.gaits is not None:
         return "adaptive", gait_table_from_results(args.gaits)
-    return "adaptive", SOIL_GAITS if _has_soil(course) else TABLE1_GAITS
-
-
-def _has_soil(course: Any) -> bool:
-    return any(not g.uses_rigid_contact for g, _ in course.segments)
+    return "adaptive", default_table(course)
 
 
 def _thresholds(text: str, course: Any) -> Any:
     from tgpso.cli.common import thresholds_from_arg
     from tgpso.control.thresholds import robot_thresholds
+    from tgpso.tasks.course_strategies import has_soil
     from tgpso.terrain.threshold_sets import Classifies
 
     if text == "auto":
-        return robot_thresholds(_has_soil(course))
+        return robot_thresholds(has_soil(course))
     return thresholds_from_arg(text, Classifies.ESTIMATE, extra=("auto",))
 
 
@@ -126,10 +117,10 @@ def _check_args(args: argparse.Namespace) -> None:
 def run(args: argparse.Namespace) -> int:
     from tgpso.cli.flags import check_time_step
     from tgpso.control.adaptive import AdaptiveSettings
-    from tgpso.control.gait_table import GaitTable
     from tgpso.ground.courses import parse_course
     from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
-    from tgpso.tasks.course_records import comparison_row, course_record
+    from tgpso.tasks.course_records import course_record
+    from tgpso.tasks.course_strategies import comparison_rows, walk_rivals
 
     _check_args(args)
     course = parse_course(args.course)
@@ -142,21 +133,12 @@ def run(args: argparse.Namespace) -> int:
         if sim.settle_failure:
             raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
         result = walk_course(sim, course, table, adaptive, settings, strategy)
-        others = []
-        if args.compare:
-            from tgpso.gait.params import FIXED_GAIT
-            from tgpso.terrain.classify import TerrainClass
-
-            rivals = [("fixed", GaitTable.uniform(FIXED_GAIT, "fixed gait everywhere"))]
-            rivals += [(f"{c}-optimum", GaitTable.uniform(table.gait_for(c),
-                                                          f"{c} optimum everywhere"))
-                       for c in TerrainClass]
-            others = [walk_course(sim, course, t, adaptive, settings, name)
-                      for name, t in rivals if not (strategy == "fixed" and name == "fixed")]
+        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy)
+                  if args.compare else [])
         model = sim.scene.model
     record = course_record(result)
     if args.compare:
-        record["comparison"] = [comparison_row(r) for r in (result, *others)]
+        record["comparison"] = comparison_rows(result, rivals)
     if args.plot:
         from tgpso.analysis.figures.course import plot_course
 
