@@ -17,12 +17,13 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.results.files import read_json
+from tgpso.results.layout import SENSITIVITY_FILE
 
 __all__ = ["SENSITIVITY_COLUMNS", "SENSITIVITY_DIR", "SENSITIVITY_FILE", "band_rows"]
 
 SENSITIVITY_DIR = "sensitivity"
-SENSITIVITY_FILE = "sensitivity.json"
-"""What ``tgpso sensitivity`` writes (``tgpso.landscape.sensitivity_run``)."""
+# SENSITIVITY_FILE (sensitivity.json) is what ``tgpso sensitivity`` writes
+# (``tgpso.landscape.sensitivity_run``); its name is the results layout's
 SENSITIVITY_COLUMNS = ("terrain", "parameter", "low", "high", "unit", "nominal_reward", "band_min",
                        "band_max", "nominal_gait_min", "nominal_gait_max", "variants")
 """One row per terrain and parameter ("all": every variant): the re-optimised reward's band

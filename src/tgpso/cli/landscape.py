@@ -81,7 +81,9 @@ def run(args: argparse.Namespace) -> int:
                              polish_evaluations=args.polish_evals,
                              numerics=not args.no_numerics)
     if args.results is not None:  # checked before the long run, not after it
-        if not (args.results / "compare.json").is_file():
+        from tgpso.results.layout import CompareFolder
+
+        if not CompareFolder(args.results).meta.is_file():
             raise UsageError(f"--results: {args.results} is not a compare/reproduce results "
                              "folder (no compare.json)")
         from tgpso.landscape.figures import method_bests

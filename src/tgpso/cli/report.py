@@ -47,36 +47,19 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def folder_kind(root: Path) -> str | None:
-    """What kind of results folder ``root`` is, as a phrase ("a landscape folder (from tgpso
-    landscape)"), from the files that kind always writes; None if none of them is there."""
-    def has(*names: str) -> bool:
-        return any((root / n).is_file() for n in names)
-
-    if has("compare.json"):
-        return "a comparison folder (from tgpso compare or reproduce)"
-    if has("landscape.json", "evaluations.csv.gz"):
-        return "a landscape folder (from tgpso landscape)"
-    if has("result.json", "checkpoint.json") and has("config.json"):
-        return "an optimize run folder (from tgpso optimize)"
-    if has("sensitivity.json"):
-        return "a sensitivity folder (from tgpso sensitivity)"
-    if root.is_dir() and any((d / "landscape.json").is_file() for d in root.iterdir()):
-        return "a folder of landscape folders (from tgpso landscape)"
-    return None
-
-
 def _refuse_other_folders(root: Path) -> None:
     """Only a comparison has a report: name what ``root`` is instead, and what report takes."""
     if not root.exists():
         raise UsageError(f"RESULTS_DIR: {root} does not exist; {TAKES}")
     if not root.is_dir():
         raise UsageError(f"RESULTS_DIR: {root} is a file, not a folder; {TAKES}")
+    from tgpso.results.layout import COMPARE, DESCRIPTIONS, REPRODUCE, folder_kind
+
     kind = folder_kind(root)
     if kind is None:
         raise UsageError(f"RESULTS_DIR: {root} is not a results folder; {TAKES}")
-    if not kind.startswith("a comparison"):
-        raise UsageError(f"RESULTS_DIR: {root} is {kind}; {TAKES}")
+    if kind not in (COMPARE, REPRODUCE):
+        raise UsageError(f"RESULTS_DIR: {root} is {DESCRIPTIONS[kind]}; {TAKES}")
 
 
 def _check_findings(doc_path: Path, results: Path) -> None:
@@ -108,16 +91,18 @@ def _sync_findings(doc_path: Path, results: Path, report_path: Path) -> None:
 
 def _refuse_unfinished(root: Path) -> None:
     """A comparison whose runs are not all finished has no data/ yet: say how far it got."""
-    import json
+    from tgpso.results.files import read_json_object
+    from tgpso.results.layout import CompareFolder
 
-    if (root / "data").is_dir() or not (root / "runs").is_dir():
+    folder = CompareFolder(root)
+    if folder.data.is_dir() or not folder.runs.is_dir():
         return
     try:
-        meta = json.loads((root / "compare.json").read_text(encoding="utf-8"))
+        meta = read_json_object(folder.meta)
         total = len(meta["terrains"]) * len(meta["algorithms"]) * len(meta["seeds"])
-    except (OSError, ValueError, KeyError, TypeError):
+    except (ValueError, KeyError, TypeError):
         return  # not a comparison we can count: the data loader's own error follows
-    done = sum(1 for _ in (root / "runs").glob("*/*/seed*/result.json"))
+    done = sum(1 for _ in folder.runs.glob("*/*/seed*/result.json"))
     if done < total:
         raise UsageError(f"{root} is a comparison still running or interrupted ({done} of "
                          f"{total} runs finished; its data/ is written when all are): finish "

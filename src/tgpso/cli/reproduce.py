@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 from tgpso.cli.common import (
@@ -64,9 +63,9 @@ def run(args: argparse.Namespace) -> int:
                             algorithms=algorithms, settings=settings,
                             executor=args.executor, workers=args.workers,
                             address=args.address, resume=args.resume, progress=bar.report)
-    with written["table3"].open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    print(format_table3(rows))
+    from tgpso.results.files import read_csv_dicts
+
+    print(format_table3(read_csv_dicts(written["table3"])))
     print(f"report: {written['report']}")
     return 0
 

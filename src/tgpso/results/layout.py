@@ -13,6 +13,9 @@ Kinds (one frozen path class each)::
                                 running), landscape.json (finished), timing.json
     course     CourseFolder     a folder of optimize run folders, one per terrain (the gait
                                 tables' runs, docs/results/course/gaits/<table>/)
+    sensitivity                 sensitivity.json and its README (tgpso sensitivity)
+    landscapes                  a folder of landscape folders, one per terrain (a reproduce
+                                folder's landscape/)
 
 ``folder_kind`` tells them apart by the files they hold (nothing is parsed), so a reader can
 say "DIR is an optimize folder; report takes a compare or reproduce folder" rather than name the
@@ -29,13 +32,17 @@ __all__ = [
     "COMPARE",
     "COURSE",
     "DATA_DIR",
+    "DESCRIPTIONS",
     "EVALUATIONS_FILE",
     "KINDS",
     "LANDSCAPE",
+    "LANDSCAPES",
     "LANDSCAPE_DIR",
     "LANDSCAPE_FILE",
     "OPTIMIZE",
     "REPRODUCE",
+    "SENSITIVITY",
+    "SENSITIVITY_FILE",
     "CompareFolder",
     "CourseFolder",
     "LandscapeFolder",
@@ -46,11 +53,23 @@ __all__ = [
     "require_kind",
 ]
 
-OPTIMIZE, COMPARE, REPRODUCE, LANDSCAPE, COURSE = (
-    "optimize", "compare", "reproduce", "landscape", "course")
-KINDS = (OPTIMIZE, COMPARE, REPRODUCE, LANDSCAPE, COURSE)
+OPTIMIZE, COMPARE, REPRODUCE, LANDSCAPE, COURSE, SENSITIVITY, LANDSCAPES = (
+    "optimize", "compare", "reproduce", "landscape", "course", "sensitivity", "landscapes")
+KINDS = (OPTIMIZE, COMPARE, REPRODUCE, LANDSCAPE, COURSE, SENSITIVITY, LANDSCAPES)
 """The kinds of results folder, each named after the command that writes it (a course folder
 holds the optimize runs a course's gait table is made from)."""
+DESCRIPTIONS = {
+    OPTIMIZE: "an optimize run folder (from tgpso optimize)",
+    COMPARE: "a comparison folder (from tgpso compare)",
+    REPRODUCE: "a comparison folder (from tgpso reproduce)",
+    LANDSCAPE: "a landscape folder (from tgpso landscape)",
+    COURSE: "a folder of optimize runs (a course's gait table)",
+    SENSITIVITY: "a sensitivity folder (from tgpso sensitivity)",
+    LANDSCAPES: "a folder of landscape folders (from tgpso landscape)",
+}
+"""Each kind as a user is told it: what it is and which command writes it."""
+SENSITIVITY_FILE = "sensitivity.json"
+"""A sensitivity folder's record."""
 
 DATA_DIR = "data"
 """A comparison's compact per-run data (what its report is computed from)."""
@@ -208,8 +227,12 @@ def folder_kind(path: Path) -> str | None:
         return LANDSCAPE
     if run.config.is_file():
         return None  # created, nothing written yet: either
+    if (root / SENSITIVITY_FILE).is_file():
+        return SENSITIVITY
     if CourseFolder(root).finished_runs():
         return COURSE
+    if any(LandscapeFolder(d).summary.is_file() for d in sorted(root.iterdir()) if d.is_dir()):
+        return LANDSCAPES
     return None
 
 
