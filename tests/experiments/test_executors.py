@@ -1,4 +1,5 @@
-"""Executors: order preserved, split-independent, and a dead worker is replaced."""
+"""Executors: order preserved, split-independent, a dead worker is replaced, and workers that
+cannot finish are one line of error (exit status 1), not a traceback."""
 
 from __future__ import annotations
 
@@ -6,10 +7,18 @@ import os
 import signal
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
-from tgpso.experiments.executors import LocalExecutor, balanced_split
+from tgpso.cli import main
+from tgpso.experiments.executors import (
+    MAX_RETRIES,
+    ExecutorError,
+    LocalExecutor,
+    balanced_split,
+    evaluate_with_retries,
+)
 from tgpso.ground import resolve_terrain
 from tgpso.tasks import EvaluatorSettings
 
@@ -61,3 +70,29 @@ def test_ray_executor_gives_the_same_records_as_the_local_pool() -> None:
         assert ray_ex.evaluate(GAITS[:4]) == expected
     finally:
         ray_ex.close()
+
+
+def test_chunks_whose_workers_keep_dying_are_retried_then_raise() -> None:
+    asked: list[list[int]] = []
+
+    def attempt(todo: dict[int, list]) -> dict[int, list | None]:
+        asked.append(sorted(todo))
+        return {i: ([{"chunk": i}] if i == 0 else None) for i in todo}
+
+    with pytest.raises(ExecutorError, match=f"gave up after {MAX_RETRIES} retries"):
+        evaluate_with_retries([[GAITS[0]], [GAITS[1]]], attempt)
+    assert asked == [[0, 1]] + [[1]] * MAX_RETRIES  # only the lost chunk is sent again
+
+
+def test_an_executor_error_is_one_line_and_exit_status_1(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        tmp_path: Path) -> None:
+    def lost(*args: object, **kwargs: object) -> None:
+        raise ExecutorError("ray: no evaluation finished in 5 s")
+
+    monkeypatch.setattr("tgpso.cli.compare.run_comparison", lost)
+    status = main(["compare", "--terrains", "rock", "--algorithms", "pso", "--seeds", "1",
+                   "--out", str(tmp_path), "--quiet"])
+    err = capsys.readouterr().err
+    assert status == 1
+    assert err == "tgpso: error: ray: no evaluation finished in 5 s\n"

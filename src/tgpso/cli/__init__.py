@@ -1,6 +1,7 @@
 """Command-line interface: thin parse -> settings -> call.  Each sub-command lives in its own
 module with ``register(subparsers)``; bad input raises ``UsageError`` (or ``ValueError``) and
-becomes one line on stderr with exit status 2, never a traceback."""
+becomes one line on stderr with exit status 2, never a traceback.  Workers that cannot finish
+(a pool that keeps dying, a Ray cluster lost) are one line too, with exit status 1."""
 
 from __future__ import annotations
 
@@ -52,6 +53,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("tgpso: interrupted", file=sys.stderr)
         return 130
+    except RuntimeError as exc:
+        executors = sys.modules.get("tgpso.experiments.executors")  # not loaded: not theirs
+        if executors is None or not isinstance(exc, executors.ExecutorError):
+            raise
+        print(f"tgpso: error: {exc}", file=sys.stderr)
+        return 1
     except BrokenPipeError:  # the reader (e.g. `head`) left: stop quietly
         sys.stdout = open(os.devnull, "w")
         return 0

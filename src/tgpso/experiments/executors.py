@@ -6,14 +6,19 @@ is dealt to the workers by walking time (``balanced_split``), not in contiguous 
 worker builds its own ``Evaluator`` once.  The simulation is deterministic and every rollout
 independent, so the records do not depend on how the gaits are split over workers: 1 or N
 workers, local or Ray, give the same bits.  A worker that dies (killed, out of memory) is
-replaced and its share of the batch evaluated again.
+replaced and its share of the batch evaluated again; on Ray, so is a node that dies (its
+chunks run again on the nodes left).  Workers that cannot finish a batch raise
+``ExecutorError``; the run's checkpoints are kept for a resume.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import os
 import threading
-from collections.abc import Callable, Sequence
+import time
+import uuid
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
@@ -25,6 +30,14 @@ from tgpso.tasks import Evaluator, EvaluatorSettings
 Gait = tuple[float, float, float]
 Record = dict[str, Any]
 MAX_RETRIES = 3
+RAY_TIMEOUT_S = 600.0  # a batch with no chunk finished for this long: the cluster is lost
+RAY_TIMEOUT_ENV = "TGPSO_RAY_TIMEOUT_S"  # overrides it (the command line has no option)
+RAY_POLL_S = 1.0
+
+
+class ExecutorError(RuntimeError):
+    """The workers cannot finish a batch (they keep dying, or the cluster is gone); the run's
+    checkpoints are kept, so a resume continues it."""
 
 
 class Executor(Protocol):
@@ -75,7 +88,7 @@ def evaluate_with_retries(
             break
         results.update({i: r for i, r in attempt(todo).items() if r is not None})
     if len(results) < len(chunks):
-        raise RuntimeError(f"workers kept dying: gave up after {MAX_RETRIES} retries")
+        raise ExecutorError(f"workers kept dying: gave up after {MAX_RETRIES} retries")
     return [rec for i in range(len(chunks)) for rec in results[i]]
 
 
@@ -159,55 +172,120 @@ class LocalExecutor:
 
 
 class RayExecutor:
-    """Ray actors, one Evaluator each; ``address`` joins an existing cluster ("auto" or
-    "ray://host:port"), None starts a local Ray instance."""
+    """Ray tasks, one per chunk of a batch; ``address`` joins an existing cluster ("auto",
+    "host:port" or "ray://host:port"), None starts a local Ray instance.
+
+    A chunk is a task (not an actor call) so that the loss of a node loses nothing: Ray runs
+    the chunks that were on it again on the nodes left (``max_retries``; an evaluation is a
+    pure function of its gait, so a repeat gives the same bits), and a batch needs only one
+    free CPU somewhere to finish.  Each Ray worker process keeps the Evaluator of the last
+    executor it served.  A batch with no chunk finished for ``timeout_s`` seconds (default
+    ``$TGPSO_RAY_TIMEOUT_S``, else 600: the nodes with CPUs lost, say) raises
+    ``ExecutorError``: the run's checkpoints are kept, and ``--resume`` continues it."""
 
     def __init__(self, terrain: GroundModel, settings: EvaluatorSettings, workers: int = 2,
-                 address: str | None = None):
+                 address: str | None = None, timeout_s: float | None = None):
         try:
             import ray
         except ImportError:
             raise ValueError("the ray executor needs Ray: pip install 'tgpso[ray]'") from None
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
+        if timeout_s is None:
+            timeout_s = _timeout_from_env()
+        if not timeout_s > 0:
+            raise ValueError(f"the Ray timeout must be > 0 seconds, got {timeout_s}")
         self._ray = ray
+        self._where = address or "local Ray"
         if not ray.is_initialized():
             kwargs: dict[str, Any] = {"address": address} if address else {"num_cpus": workers}
-            ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
+            try:
+                ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
+            except ConnectionError as exc:
+                raise ExecutorError(f"cannot reach the Ray cluster at {address}: "
+                                   f"{_first_line(exc)}") from None
         self.workers = workers
-        self._actor_cls = ray.remote(num_cpus=1, max_restarts=0)(_RayWorker)
-        self._args = (terrain, settings)
-        self._actors = [self._actor_cls.remote(*self._args) for _ in range(workers)]
-        self.restarts = 0
+        self.timeout_s = timeout_s
+        self._task = ray.remote(num_cpus=1, max_retries=MAX_RETRIES,
+                                retry_exceptions=False)(_ray_evaluate_chunk)
+        self._settings = settings
+        # a task lost with its worker process or node, past Ray's own retries
+        self._lost = (ray.exceptions.WorkerCrashedError, ray.exceptions.NodeDiedError,
+                      ray.exceptions.ObjectLostError)
+        self._shared = ray.put((uuid.uuid4().hex, terrain, settings))
+        self.restarts = 0  # chunks sent again after Ray's own retries gave up
 
     def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return evaluate_balanced(list(gaits), self._args[1], self.workers, self._attempt)
+        return evaluate_balanced(list(gaits), self._settings, self.workers, self._attempt)
 
     def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
         ray = self._ray
-        refs = {i: self._actors[i].evaluate.remote(c)  # type: ignore[attr-defined]
-                for i, c in chunks.items()}
+        pending = {self._task.remote(self._shared, c): i  # type: ignore[attr-defined]
+                   for i, c in chunks.items()}
         done: dict[int, list[Record] | None] = {}
-        for i, ref in refs.items():
-            try:
-                done[i] = ray.get(ref)
-            except ray.exceptions.RayActorError:  # the actor died: start a new one
-                done[i] = None
-                self._actors[i] = self._actor_cls.remote(*self._args)
-                self.restarts += 1
+        last_s = time.monotonic()  # when a chunk last finished (or the batch started)
+        try:
+            while pending:
+                ready, _ = ray.wait(list(pending), num_returns=1, timeout=RAY_POLL_S)
+                if not ready:
+                    if time.monotonic() - last_s >= self.timeout_s:
+                        raise ExecutorError(
+                            f"ray: no evaluation finished in {self.timeout_s:g} s on "
+                            f"{self._where} (nodes lost or no free CPU? see `ray status`); "
+                            "the checkpoints are kept: rerun with --resume")
+                    continue
+                last_s = time.monotonic()
+                for ref in ready:
+                    i = pending.pop(ref)
+                    try:
+                        done[i] = ray.get(ref)
+                    except self._lost:
+                        done[i] = None
+                        self.restarts += 1
+        except BaseException:
+            self._cancel(pending)
+            raise
         return done
 
+    def _cancel(self, refs: Iterable[Any]) -> None:
+        for ref in refs:
+            try:
+                self._ray.cancel(ref, force=True)
+            except Exception:  # the cluster may be gone: nothing left to stop
+                pass
+
     def close(self) -> None:
-        for actor in self._actors:
-            self._ray.kill(actor)  # type: ignore[arg-type]
+        """Nothing runs between batches; the Ray connection stays for the next executor."""
 
 
-class _RayWorker:
-    def __init__(self, terrain: GroundModel, settings: EvaluatorSettings) -> None:
-        _init_worker(terrain, settings)
+_RAY_EVALUATOR: tuple[str, Evaluator] | None = None
 
-    def evaluate(self, gaits: list[Gait]) -> list[Record]:
-        return _evaluate_chunk(gaits)
+
+def _ray_evaluate_chunk(shared: tuple[str, GroundModel, EvaluatorSettings],
+                        gaits: list[Gait]) -> list[Record]:
+    """A Ray task: the chunk's records, with this worker process's Evaluator for ``shared``
+    (built on its first chunk, replaced when another executor's chunk comes)."""
+    global _RAY_EVALUATOR
+    key, terrain, settings = shared
+    if _RAY_EVALUATOR is None or _RAY_EVALUATOR[0] != key:
+        if _RAY_EVALUATOR is not None:
+            _RAY_EVALUATOR[1].close()
+        _RAY_EVALUATOR = (key, Evaluator(terrain, settings, nthread=1))
+    evaluator = _RAY_EVALUATOR[1]
+    return [r.to_dict() for r in evaluator.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+
+
+def _timeout_from_env() -> float:
+    text = os.environ.get(RAY_TIMEOUT_ENV, "")
+    try:
+        return float(text) if text.strip() else RAY_TIMEOUT_S
+    except ValueError:
+        raise ValueError(f"{RAY_TIMEOUT_ENV}={text!r} is not a number of seconds") from None
+
+
+def _first_line(exc: BaseException) -> str:
+    lines = str(exc).strip().splitlines()
+    return lines[0] if lines else type(exc).__name__
 
 
 def make_executor(kind: str, terrain: GroundModel, settings: EvaluatorSettings,
