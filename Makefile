@@ -51,3 +51,9 @@ lint: $(BIN)/tgpso
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info
+
+# A comparison on a local Ray cluster (a head and a second node, one CPU each) that loses the
+# node, then one whose driver is killed and resumed: identical results (docs/CLUSTER.md).
+.PHONY: test-cluster
+test-cluster: $(BIN)/tgpso
+	$(BIN)/python -m pytest -q -m slow tests/distributed
