@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import threading
 import time
 from pathlib import Path
@@ -96,3 +97,16 @@ def test_an_executor_error_is_one_line_and_exit_status_1(
     err = capsys.readouterr().err
     assert status == 1
     assert err == "tgpso: error: ray: no evaluation finished in 5 s\n"
+
+
+def test_a_cluster_address_where_nothing_answers_is_an_error_at_once() -> None:
+    from tgpso.experiments.executors import _check_reachable
+
+    with socket.socket() as s:  # a port that was free a moment ago: nothing listens there
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    start = time.monotonic()
+    with pytest.raises(ExecutorError, match=f"cannot reach the Ray cluster at 127.0.0.1:{port}"):
+        _check_reachable(f"127.0.0.1:{port}")
+    assert time.monotonic() - start < 5
+    _check_reachable("auto")  # left to Ray

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import socket
 import threading
 import time
 import uuid
@@ -33,6 +34,7 @@ MAX_RETRIES = 3
 RAY_TIMEOUT_S = 600.0  # a batch with no chunk finished for this long: the cluster is lost
 RAY_TIMEOUT_ENV = "TGPSO_RAY_TIMEOUT_S"  # overrides it (the command line has no option)
 RAY_POLL_S = 1.0
+RAY_CONNECT_S = 10.0  # to open a connection to a cluster's head
 
 
 class ExecutorError(RuntimeError):
@@ -198,6 +200,8 @@ class RayExecutor:
         self._ray = ray
         self._where = address or "local Ray"
         if not ray.is_initialized():
+            if address:
+                _check_reachable(address)
             kwargs: dict[str, Any] = {"address": address} if address else {"num_cpus": workers}
             try:
                 ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
@@ -273,6 +277,20 @@ def _ray_evaluate_chunk(shared: tuple[str, GroundModel, EvaluatorSettings],
         _RAY_EVALUATOR = (key, Evaluator(terrain, settings, nthread=1))
     evaluator = _RAY_EVALUATOR[1]
     return [r.to_dict() for r in evaluator.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+
+
+def _check_reachable(address: str) -> None:
+    """A "host:port" address where nothing answers is an error now (Ray itself retries for
+    minutes); "auto" and "ray://" addresses are left to Ray."""
+    host, sep, port = address.rpartition(":")
+    if not sep or "://" in address or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=RAY_CONNECT_S).close()
+    except OSError as exc:
+        raise ExecutorError(f"cannot reach the Ray cluster at {address}: "
+                            f"{exc.strerror or exc} (is `ray start --head` running there?)"
+                            ) from None
 
 
 def _timeout_from_env() -> float:
