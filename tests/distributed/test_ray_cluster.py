@@ -22,7 +22,7 @@ GRID = ["--terrains", "rock", "--algorithms", "pso,gwo", "--seeds", "2", "--part
 RUNS, EVALUATIONS = 4, 4 * 24
 CUT_AT = 12  # checkpointed evaluations before a kill: some work done, most of it not
 RUN_S = 300.0  # a comparison taking longer than this hangs
-TIMEOUT_S = 10  # the executor's wait for a batch with no CPU to run it (default 600 s)
+TIMEOUT_S = 10  # the executor's wait for a cluster without a CPU (default 300 s)
 
 
 def compare(out: Path, *options: str) -> list[str]:
@@ -122,7 +122,8 @@ def test_a_comparison_without_a_cpu_left_stops_and_resumes_when_a_node_joins(
     assert time.monotonic() - lost < TIMEOUT_S + 60  # Ray's notice that the node is dead
     errors = [line for line in log.read_text().splitlines() if line.startswith("tgpso:")]
     assert len(errors) == 1, log.read_text()[-3000:]  # one line, no traceback
-    assert errors[0].startswith(f"tgpso: error: ray: no evaluation finished in {TIMEOUT_S} s")
+    assert errors[0].startswith(f"tgpso: error: ray: {ray_cluster.address} has had no CPU "
+                                f"for {TIMEOUT_S} s"), errors[0]
     assert "Traceback" not in log.read_text() and "rerun with --resume" in errors[0]
     assert 0 < checkpointed(out) and finished_runs(out) < RUNS
     ray_cluster.start_node("node3")

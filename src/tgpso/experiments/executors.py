@@ -31,7 +31,7 @@ from tgpso.tasks import Evaluator, EvaluatorSettings
 Gait = tuple[float, float, float]
 Record = dict[str, Any]
 MAX_RETRIES = 3
-RAY_TIMEOUT_S = 600.0  # a batch with no chunk finished for this long: the cluster is lost
+RAY_TIMEOUT_S = 300.0  # a cluster without a CPU for this long is lost (nodes may rejoin)
 RAY_TIMEOUT_ENV = "TGPSO_RAY_TIMEOUT_S"  # overrides it (the command line has no option)
 RAY_POLL_S = 1.0
 RAY_CONNECT_S = 10.0  # to open a connection to a cluster's head
@@ -180,10 +180,11 @@ class RayExecutor:
     A chunk is a task (not an actor call) so that the loss of a node loses nothing: Ray runs
     the chunks that were on it again on the nodes left (``max_retries``; an evaluation is a
     pure function of its gait, so a repeat gives the same bits), and a batch needs only one
-    free CPU somewhere to finish.  Each Ray worker process keeps the Evaluator of the last
-    executor it served.  A batch with no chunk finished for ``timeout_s`` seconds (default
-    ``$TGPSO_RAY_TIMEOUT_S``, else 600: the nodes with CPUs lost, say) raises
-    ``ExecutorError``: the run's checkpoints are kept, and ``--resume`` continues it."""
+    CPU somewhere to finish.  Each Ray worker process keeps the Evaluator of the last
+    executor it served.  A cluster that has had no CPU at all for ``timeout_s`` seconds
+    (default ``$TGPSO_RAY_TIMEOUT_S``, else 300) while a batch waits (every node with CPUs
+    lost) raises ``ExecutorError``: the run's checkpoints are kept, and ``--resume`` continues
+    it.  A busy cluster is waited for: its CPUs will come free."""
 
     def __init__(self, terrain: GroundModel, settings: EvaluatorSettings, workers: int = 2,
                  address: str | None = None, timeout_s: float | None = None):
@@ -227,18 +228,22 @@ class RayExecutor:
         pending = {self._task.remote(self._shared, c): i  # type: ignore[attr-defined]
                    for i, c in chunks.items()}
         done: dict[int, list[Record] | None] = {}
-        last_s = time.monotonic()  # when a chunk last finished (or the batch started)
+        no_cpu_since: float | None = None  # when the cluster was first seen without a CPU
         try:
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1, timeout=RAY_POLL_S)
                 if not ready:
-                    if time.monotonic() - last_s >= self.timeout_s:
+                    if self._cluster_cpus() >= 1:
+                        no_cpu_since = None
+                        continue
+                    now = time.monotonic()
+                    no_cpu_since = now if no_cpu_since is None else no_cpu_since
+                    if now - no_cpu_since >= self.timeout_s:
                         raise ExecutorError(
-                            f"ray: no evaluation finished in {self.timeout_s:g} s on "
-                            f"{self._where} (nodes lost or no free CPU? see `ray status`); "
-                            "the checkpoints are kept: rerun with --resume")
+                            f"ray: {self._where} has had no CPU for {self.timeout_s:g} s "
+                            "(its nodes lost? see `ray status`); the checkpoints are kept: "
+                            "rerun with --resume")
                     continue
-                last_s = time.monotonic()
                 for ref in ready:
                     i = pending.pop(ref)
                     try:
@@ -250,6 +255,13 @@ class RayExecutor:
             self._cancel(pending)
             raise
         return done
+
+    def _cluster_cpus(self) -> float:
+        """CPUs of the nodes alive (0 if the cluster does not answer)."""
+        try:
+            return float(self._ray.cluster_resources().get("CPU", 0.0))
+        except Exception:  # the head unreachable: as good as no CPU
+            return 0.0
 
     def _cancel(self, refs: Iterable[Any]) -> None:
         for ref in refs:
