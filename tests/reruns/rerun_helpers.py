@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 import sys
 from collections.abc import Collection
@@ -70,3 +71,22 @@ def run(argv: list[str], cwd: Path = ROOT) -> str:
                           check=False)
     assert done.returncode == 0, f"{' '.join(argv)} failed:\n{done.stderr[-3000:]}"
     return done.stdout
+
+
+WALL_TIME = re.compile(r"Wall time [0-9]+ s\.")
+
+
+def without_wall_times(text: str) -> list[str]:
+    """The lines of a benchmark report but its ``Wall time N s.`` lines (each with the blank
+    line after it) and its trailing blank lines: what a re-run or a rewrite changes."""
+    lines = text.splitlines()
+    kept: list[str] = []
+    for i, line in enumerate(lines):
+        if WALL_TIME.fullmatch(line):
+            continue
+        if line == "" and i > 0 and WALL_TIME.fullmatch(lines[i - 1]):
+            continue  # the blank line that follows a wall time
+        kept.append(line)
+    while kept and kept[-1] == "":
+        kept.pop()
+    return kept

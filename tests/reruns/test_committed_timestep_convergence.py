@@ -10,28 +10,12 @@ Default suite: about 0.5 CPU seconds (it simulates nothing).  Re-running the rec
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
-from rerun_helpers import ROOT, run
+from rerun_helpers import ROOT, WALL_TIME, run, without_wall_times
 
 REPORT = ROOT / "docs" / "timestep-convergence.md"
 RECORD = ROOT / "docs" / "timestep-convergence.json.gz"
-WALL_TIME = re.compile(r"Wall time [0-9]+ s\.")
-
-
-def _without_wall_times(text: str) -> list[str]:
-    lines = text.splitlines()
-    kept: list[str] = []
-    for i, line in enumerate(lines):
-        if WALL_TIME.fullmatch(line):
-            continue
-        if line == "" and i > 0 and WALL_TIME.fullmatch(lines[i - 1]):
-            continue  # the blank line that follows a wall time
-        kept.append(line)
-    while kept and kept[-1] == "":
-        kept.pop()
-    return kept
 
 
 def test_the_report_follows_from_its_record(tmp_path: Path) -> None:
@@ -41,4 +25,4 @@ def test_the_report_follows_from_its_record(tmp_path: Path) -> None:
     run(["benchmarks/timestep_convergence.py", "--from-json", str(RECORD), "--out", str(out)])
     rewritten = out.read_text()
     assert not WALL_TIME.search(rewritten)
-    assert _without_wall_times(rewritten) == _without_wall_times(committed)
+    assert without_wall_times(rewritten) == without_wall_times(committed)
