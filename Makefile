@@ -34,6 +34,13 @@ test: $(BIN)/tgpso
 test-all: $(BIN)/tgpso
 	$(BIN)/python -m pytest -q -m ''
 
+# Re-run the command behind every committed result that is not re-derived by `make test` and
+# compare its numbers with the committed file (tests/reruns): about 16 CPU minutes, some 10 min
+# on 2 idle cores.
+.PHONY: test-reruns
+test-reruns: $(BIN)/tgpso
+	$(BIN)/python -m pytest -q -m rerun
+
 bench: $(BIN)/tgpso
 	$(BIN)/tgpso bench
 
