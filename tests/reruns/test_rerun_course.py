@@ -1,8 +1,9 @@
 """The committed course walks (docs/results/course/*_course*.json) re-run to the same numbers.
 
 Each file is re-made by the command in docs/results/course/README.md, read off its own keys
-(``course.spec``, ``sensing``, a ``comparison`` only where --compare was given; thresholds,
-gait table and confirmation are the defaults, which the test checks the file recorded), and
+(``course.spec``, ``sensing``, a ``comparison`` only where --compare was given; the gait
+table and the confirmation count are the defaults, which the test checks the file recorded,
+and the recorded thresholds are compared with the re-run's --thresholds auto), and
 every recorded number (segments, every cycle and landing, the comparison) must be equal bit
 for bit; only ``wall_s`` and the ``versions`` block may differ.
 
