@@ -50,6 +50,7 @@ def build_signals(n_steps: int = 1000, dt_s: float = 1e-3, **overrides: np.ndarr
         "joint_torque_nm": np.zeros((n_steps, 18)),
         "joint_power_w": np.zeros((n_steps, 18)),
         "ground_height_m": np.zeros((n_steps, N_LEGS)),
+        "body_ground_height_m": np.zeros(n_steps),
     }
     unknown = set(overrides) - set(traces)
     if unknown:

@@ -97,6 +97,11 @@ SENSORS: tuple[Channel, ...] = (
     Channel("ground_height_m", (N_LEGS,), "m",
             "height of the undisturbed ground surface under each foot: simulator truth, an "
             "oracle the robot cannot sense", "ground"),
+    Channel("body_ground_height_m", (), "m",
+            "ground level under the body's centre (the inclined plane and its steps, without "
+            "roughness and obstacles): simulator truth, zero on flat ground; the body's height "
+            "and clearance are measured from it",
+            "ground"),
 )
 """The sensor declaration, in ``Signals`` field order."""
 
@@ -136,6 +141,7 @@ class Signals:
     joint_power_w: np.ndarray
     foot_force_n: np.ndarray
     ground_height_m: np.ndarray
+    body_ground_height_m: np.ndarray
     foot_radius_m: float
     """Radius of the spherical feet (m): sole height = foot centre z - radius."""
     gravity_mps2: float = GRAVITY_MPS2

@@ -58,7 +58,8 @@ def test_every_ground_has_a_gravity_earth_unless_it_says_otherwise() -> None:
     # the interface lists it: a ground with everything else but no gravity is no GroundModel
     rock = TERRAIN_PRESETS["rock"]
     members = ("model", "uses_rigid_contact", "state_per_foot", "name", "note", "terrain_class",
-               "as_dict", "describe", "contact_pair_xml", "sensor_rows", "foot_force_n")
+               "as_dict", "describe", "contact_pair_xml", "sensor_rows", "foot_force_n",
+               "surface")
     without = type("NoGravity", (), {k: getattr(rock, k) for k in members})
     assert not isinstance(without(), GroundModel)
     assert isinstance(type("WithGravity", (without,), {"gravity_mps2": 9.81})(), GroundModel)

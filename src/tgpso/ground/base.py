@@ -26,10 +26,12 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
+from tgpso.ground.surface import Surface
 from tgpso.terrain.classify import TerrainClass
 
 __all__ = ["MODEL_KEY_DEFAULT", "STANDARD_GRAVITY_MPS2", "GroundModel", "check_gravity",
-           "check_terrain_class", "gravity_record"]
+           "check_surface", "check_terrain_class", "gravity_record", "surface_note",
+           "surface_record"]
 
 MODEL_KEY_DEFAULT = "spring-damper"
 """The ``model`` key of a terrain file that names none: the paper's Table 1 contact."""
@@ -64,6 +66,11 @@ class GroundModel(Protocol):
     @property
     def gravity_mps2(self) -> float:
         """Gravitational acceleration where this ground lies (m/s^2, > 0; Earth 9.81)."""
+        ...
+
+    @property
+    def surface(self) -> Surface:
+        """The shape of its ground (``tgpso.ground.surface``; flat: z = 0)."""
         ...
 
     def as_dict(self) -> dict[str, Any]: ...
@@ -101,6 +108,24 @@ def gravity_record(gravity_mps2: float) -> dict[str, float]:
     """``{"gravity_mps2": g}`` for a ground's record, empty at standard gravity: records made
     before gravity was a ground property stay valid, and read back at 9.81."""
     return {} if gravity_mps2 == STANDARD_GRAVITY_MPS2 else {"gravity_mps2": gravity_mps2}
+
+
+def check_surface(surface: object, name: str) -> None:
+    """TypeError unless ``surface`` is a ``Surface``."""
+    if not isinstance(surface, Surface):
+        raise TypeError(f"terrain {name}: surface must be a Surface, got "
+                        f"{type(surface).__name__}")
+
+
+def surface_record(surface: Surface) -> dict[str, object]:
+    """``{"surface": {...}}`` for a ground's record, empty for a flat surface: records of flat
+    grounds stay as they were."""
+    return {} if surface.is_flat else {"surface": surface.as_dict()}
+
+
+def surface_note(surface: Surface) -> str:
+    """What ``describe`` appends for a surface ("" for a flat one)."""
+    return "" if surface.is_flat else f"; surface: {surface.describe()}"
 
 
 def check_terrain_class(terrain_class: str | None, name: str) -> None:

@@ -26,10 +26,12 @@ import numpy as np
 from tgpso.ground.base import (
     STANDARD_GRAVITY_MPS2,
     check_gravity,
+    check_surface,
     check_terrain_class,
     gravity_record,
 )
 from tgpso.ground.soil_state import STATE_NAMES, STATE_WIDTH
+from tgpso.ground.surface import FLAT, Surface
 
 __all__ = ["BEKKER_WONG", "REFERENCE_PAD_RADIUS_M", "REFERENCE_PRESSURE_PA", "BekkerWong",
            "default_unloading_pa_per_m"]
@@ -80,6 +82,8 @@ class BekkerWong:
     """Where the numbers come from (each preset names its sources)."""
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
     """Gravity the soil lies in (m/s^2): its weight in bulldozing, and the scene's gravity."""
+    surface: Surface = FLAT
+    """The soil engine assumes a level surface at z = 0: only a flat one is accepted."""
 
     def __post_init__(self) -> None:
         where = f"terrain {self.name}"
@@ -87,6 +91,10 @@ class BekkerWong:
             raise ValueError(f"terrain: name must be a non-empty string, got {self.name!r}")
         if not isinstance(self.note, str):
             raise ValueError(f"{where}: note must be a string")
+        check_surface(self.surface, self.name)
+        if not self.surface.is_flat:
+            raise ValueError(f"{where}: soil on a non-flat surface ({self.surface.describe()}) "
+                             "is not supported yet: give a bekker-wong ground a flat surface")
         check_terrain_class(self.terrain_class, self.name)
         check_gravity(self.gravity_mps2, self.name)
         for key in ("n", "kc", "kphi", "cohesion_pa", "friction_angle_deg", "shear_modulus_m",

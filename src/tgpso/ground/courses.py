@@ -16,6 +16,11 @@ TOML file (``.toml``)::
     model = "bekker-wong"
     name = "my-loam"
     ...
+    [[patch]]
+    terrain = "rock"
+    length_m = 3.0
+    [patch.surface]            # optional: this patch's shape (tgpso.ground.surface), in
+    slope_deg = 10.0           # place of the terrain's own; rigid grounds only for now
 
 The robot starts standing at x = 0; the first patch also reaches back behind the start and the
 last one on past the finish (``GroundLayout.from_lengths``), so the course proper is
@@ -27,19 +32,20 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from tgpso.ground.base import GroundModel
 from tgpso.ground.files import ground_from_table, resolve_terrain
 from tgpso.ground.patches import GroundLayout
+from tgpso.ground.surface import surface_from_table
 from tgpso.tomlfile import read_toml
 
 __all__ = ["Course", "course_from_spec", "course_from_toml", "parse_course"]
 
 _INLINE_HELP = "expected TERRAIN:LENGTH_M[,TERRAIN:LENGTH_M...][@START_M], e.g. rock:4,dry-sand:4"
-_PATCH_KEYS = ("terrain", "ground", "length_m")
+_PATCH_KEYS = ("terrain", "ground", "length_m", "surface")
 
 
 @dataclass(frozen=True)
@@ -84,7 +90,9 @@ class Course:
     def as_dict(self) -> dict[str, Any]:
         return {"spec": self.spec, "start_x_m": self.start_x_m, "length_m": self.length_m,
                 "patches": [{"terrain": g.name, "class": g.terrain_class, "model": g.model,
-                             "length_m": length} for g, length in self.segments]}
+                             "length_m": length}
+                            | ({} if g.surface.is_flat else {"surface": g.surface.as_dict()})
+                            for g, length in self.segments]}
 
 
 def parse_course(text: str) -> Course:
@@ -137,13 +145,26 @@ def course_from_toml(path: str | os.PathLike[str]) -> Course:
 
 
 def _patch(entry: object, k: int, path: Path, origin: str) -> tuple[GroundModel, float]:
+    ground, length = _patch_ground(entry, k, path, origin)
+    if isinstance(entry, Mapping) and "surface" in entry:
+        where = f"{origin}: patch {k}"
+        surface = surface_from_table(entry["surface"], where)
+        try:
+            ground = replace(ground, surface=surface)  # type: ignore[type-var]
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
+    return ground, length
+
+
+def _patch_ground(entry: object, k: int, path: Path, origin: str
+                  ) -> tuple[GroundModel, float]:
     where = f"{origin}: patch {k}"
     if not isinstance(entry, Mapping):
         raise ValueError(f"{where}: must be a table")
     unknown = sorted(set(entry) - set(_PATCH_KEYS))
     if unknown:
         raise ValueError(f"{where}: unknown key(s) {', '.join(unknown)}; expected terrain or "
-                         "ground, and length_m")
+                         "ground, length_m, and optionally surface")
     if ("terrain" in entry) == ("ground" in entry):
         raise ValueError(f"{where}: give exactly one of terrain (preset or .toml path) or an "
                          "inline ground table")

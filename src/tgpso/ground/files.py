@@ -6,7 +6,9 @@ written before the key existed keeps working) and gives that model's keys (bekke
 ``name``, ``stiffness`` (N/m), ``damping`` (N s/m), ``static_friction``, ``dynamic_friction``,
 ``density`` (kg/m^3); optional ``class`` (rock, sand or clay: the paper's class it stands for)
 and ``note``.  Both models take an optional ``gravity_mps2`` (m/s^2, default 9.81): the
-gravity the ground lies in (a lunar soil at 1.62).  See ``src/tgpso/data/example_terrain.toml``.
+gravity the ground lies in (a lunar soil at 1.62).  An optional ``[surface]`` table shapes
+the ground (slope, roughness, steps, obstacles: ``tgpso.ground.surface``; rigid grounds only
+for now).  See ``src/tgpso/data/example_terrain.toml``.
 Every problem is one ValueError line naming the file, the problem and the expected keys.
 """
 
@@ -24,6 +26,7 @@ from tgpso.ground.base import MODEL_KEY_DEFAULT, STANDARD_GRAVITY_MPS2, GroundMo
 from tgpso.ground.bekker_wong import BekkerWong, default_unloading_pa_per_m
 from tgpso.ground.presets import TERRAIN_PRESETS, preset_names
 from tgpso.ground.spring_damper import SpringDamper
+from tgpso.ground.surface import surface_from_table
 from tgpso.tomlfile import read_toml
 
 __all__ = [
@@ -141,12 +144,20 @@ GROUND_MODELS: Mapping[str, Callable[[Mapping[str, Any], str], GroundModel]] = M
 
 
 def ground_from_table(data: Mapping[str, Any], origin: str) -> GroundModel:
-    """A ground from one TOML table (a file's top level, or an inline table of a course)."""
+    """A ground from one TOML table (a file's top level, or an inline table of a course); its
+    optional ``[surface]`` table (``tgpso.ground.surface.SURFACE_KEYS``) shapes it."""
     model = data.get("model", MODEL_KEY_DEFAULT)
     if model not in GROUND_MODELS:
         raise ValueError(f"{origin}: unknown model {model!r}; models: "
                          f"{', '.join(GROUND_MODELS)}")
-    return GROUND_MODELS[model](data, origin)
+    if "surface" not in data:
+        return GROUND_MODELS[model](data, origin)
+    surface = surface_from_table(data["surface"], origin)
+    ground = GROUND_MODELS[model]({k: v for k, v in data.items() if k != "surface"}, origin)
+    try:
+        return replace(ground, surface=surface)  # type: ignore[type-var]
+    except ValueError as exc:
+        raise ValueError(f"{origin}: {exc}") from None
 
 
 def load_terrain_toml(path: str | os.PathLike[str]) -> GroundModel:

@@ -2,11 +2,14 @@
 
 Each patch has its own ground model and parameters and covers start_x_m <= x < stop_x_m;
 patches are contiguous and transitions sharp.  One patch from -inf to +inf is the uniform
-ground of a single-terrain evaluation.  All surfaces are at z = 0.
+ground of a single-terrain evaluation.  A patch's surface is its ground's ``surface``
+(``tgpso.ground.surface``): flat surfaces lie at z = 0; inclined ones join at the patch
+boundaries and pass through the origin where the robot stands (``tgpso.ground.relief``).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -14,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tgpso.ground.base import GroundModel
+from tgpso.ground.relief import PatchShape, layout_shapes
+from tgpso.ground.surface import Surface
 
 __all__ = ["GroundLayout", "Patch"]
 
@@ -36,6 +41,11 @@ class Patch:
     @property
     def length_m(self) -> float:
         return self.stop_x_m - self.start_x_m
+
+    @property
+    def surface(self) -> Surface:
+        """The shape of this patch's ground (its ground model's ``surface``)."""
+        return self.ground.surface
 
 
 @dataclass(frozen=True)
@@ -90,10 +100,60 @@ class GroundLayout:
         stops = np.array([p.stop_x_m for p in self.patches[:-1]])
         return np.searchsorted(stops, x_m, side="right")
 
-    def surface_height_m(self, x_m: np.ndarray) -> np.ndarray:
-        """Height of the undisturbed surface at each x (m): flat patches, z = 0 everywhere."""
-        return np.broadcast_to(np.float64(0.0), np.shape(x_m))
+    @property
+    def is_flat(self) -> bool:
+        """Every patch flat: the whole ground at z = 0."""
+        return all(p.surface.is_flat for p in self.patches)
+
+    def shapes(self) -> tuple[PatchShape, ...]:
+        """Where each patch's surface lies (planes and relief grids), in patch order."""
+        return _shapes(self)
+
+    def surface_height_m(self, x_m: np.ndarray, y_m: np.ndarray | None = None) -> np.ndarray:
+        """Height of the undisturbed surface at each (x, y) (m; y = 0 if not given): z = 0
+        everywhere on flat patches."""
+        if self.is_flat:
+            return np.broadcast_to(np.float64(0.0), np.shape(x_m))
+        x = np.asarray(x_m, dtype=float)
+        y = np.zeros_like(x) if y_m is None else np.asarray(y_m, dtype=float)
+        index = self.patch_index(x)
+        out = np.zeros(x.shape)
+        for k, shape in enumerate(self.shapes()):
+            here = index == k
+            if np.any(here):
+                out[here] = shape.height_m(x[here], y[here])
+        return out
+
+    def level_m(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        """The ground level at each (x, y) (m): the inclined planes and their staircases,
+        without roughness and obstacles; z = 0 on flat patches."""
+        if self.is_flat:
+            return np.broadcast_to(np.float64(0.0), np.shape(x_m))
+        x, y = np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float)
+        index = self.patch_index(x)
+        out = np.zeros(x.shape)
+        for k, shape in enumerate(self.shapes()):
+            here = index == k
+            if np.any(here):
+                out[here] = shape.level_m(x[here], y[here])
+        return out
+
+    def sole_height_m(self, x_m: np.ndarray, y_m: np.ndarray, foot_radius_m: float
+                      ) -> np.ndarray:
+        """Where a resting spherical foot's sole (its centre less its radius) is at each
+        (x, y) (m): the surface, raised by r (1 / cos theta - 1) on a plane inclined by theta
+        (the sphere touches it off its lowest point); z = 0 on flat patches."""
+        if self.is_flat:
+            return np.broadcast_to(np.float64(0.0), np.shape(x_m))
+        x = np.asarray(x_m, dtype=float)
+        lift = np.array([foot_radius_m * (1.0 / s.cos_incline - 1.0) for s in self.shapes()])
+        return self.surface_height_m(x, y_m) + lift[self.patch_index(x)]
 
     def as_dict(self) -> dict[str, object]:
         return {"patches": [{"start_x_m": p.start_x_m, "stop_x_m": p.stop_x_m,
                              "ground": p.ground.as_dict()} for p in self.patches]}
+
+
+@functools.lru_cache(maxsize=16)
+def _shapes(layout: GroundLayout) -> tuple[PatchShape, ...]:
+    return layout_shapes(tuple((p.surface, p.start_x_m, p.stop_x_m) for p in layout.patches))

@@ -34,9 +34,13 @@ from tgpso.ground.base import (
     MODEL_KEY_DEFAULT,
     STANDARD_GRAVITY_MPS2,
     check_gravity,
+    check_surface,
     check_terrain_class,
     gravity_record,
+    surface_note,
+    surface_record,
 )
+from tgpso.ground.surface import FLAT, Surface
 
 __all__ = [
     "RigidContactSettings",
@@ -101,12 +105,15 @@ class SpringDamper:
     note: str = ""
     terrain_class: str | None = None
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
+    surface: Surface = FLAT
+    """The shape of the ground (flat: z = 0, the paper's ground)."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
             raise ValueError(f"terrain: name must be a non-empty string, got {self.name!r}")
         if not isinstance(self.note, str):
             raise ValueError(f"terrain {self.name}: note must be a string")
+        check_surface(self.surface, self.name)
         check_terrain_class(self.terrain_class, self.name)
         check_gravity(self.gravity_mps2, self.name)
         for field_name in ("stiffness_n_per_m", "damping_ns_per_m", "static_friction",
@@ -135,7 +142,7 @@ class SpringDamper:
                 f"{where}: density_kg_per_m3 must be > 0, got {self.density_kg_per_m3:g}"
             )
 
-    def as_dict(self) -> dict[str, float | str | None]:
+    def as_dict(self) -> dict[str, object]:
         """Plain dict of all fields and the model key (for results files)."""
         return {
             "model": self.model,
@@ -147,7 +154,7 @@ class SpringDamper:
             "dynamic_friction": self.dynamic_friction,
             "density_kg_per_m3": self.density_kg_per_m3,
             "note": self.note,
-        } | gravity_record(self.gravity_mps2)
+        } | gravity_record(self.gravity_mps2) | surface_record(self.surface)
 
     def describe(self) -> str:
         """One line for scene comments and listings."""
@@ -155,7 +162,7 @@ class SpringDamper:
             f", g = {self.gravity_mps2:g} m/s^2")
         return (f"spring-damper kp = {self.stiffness_n_per_m:g} N/m, kd = "
                 f"{self.damping_ns_per_m:g} N s/m, friction static {self.static_friction:g} / "
-                f"dynamic {self.dynamic_friction:g}{g}")
+                f"dynamic {self.dynamic_friction:g}{g}{surface_note(self.surface)}")
 
     # ---- how it enters a scene ---------------------------------------------------------------
     def friction_coefficient(self, settings: RigidContactSettings) -> float:

@@ -7,14 +7,16 @@ import numpy as np
 from tgpso.robot import RobotGeometry
 
 
-def com_z_std_m(com_pos_m: np.ndarray) -> float:
-    """Standard deviation (population, ddof=0) of the COM height over the window (m)."""
-    return float(np.std(com_pos_m[:, 2]))
+def com_z_std_m(com_pos_m: np.ndarray, ground_level_m: np.ndarray | float = 0.0) -> float:
+    """Standard deviation (population, ddof=0) of the COM height over the window (m), above
+    ``ground_level_m`` (T,) (the level under the body: 0 on flat ground, a slope's rise
+    otherwise)."""
+    return float(np.std(com_pos_m[:, 2] - ground_level_m))
 
 
-def com_z_range_m(com_pos_m: np.ndarray) -> float:
-    """Peak-to-peak COM height over the window (m)."""
-    return float(np.ptp(com_pos_m[:, 2]))
+def com_z_range_m(com_pos_m: np.ndarray, ground_level_m: np.ndarray | float = 0.0) -> float:
+    """Peak-to-peak COM height above ``ground_level_m`` over the window (m)."""
+    return float(np.ptp(com_pos_m[:, 2] - ground_level_m))
 
 
 def body_lowest_z_m(body_pos_m: np.ndarray, body_quat: np.ndarray,
@@ -35,9 +37,11 @@ def body_lowest_z_m(body_pos_m: np.ndarray, body_quat: np.ndarray,
 
 
 def min_body_clearance_m(body_pos_m: np.ndarray, body_quat: np.ndarray,
-                         robot: RobotGeometry) -> float:
-    """Lowest height of the body box above the undisturbed ground (z = 0) over the window (m).
+                         robot: RobotGeometry, ground_height_m: np.ndarray | float = 0.0
+                         ) -> float:
+    """Lowest height of the body box above the undisturbed ground over the window (m): above
+    ``ground_height_m`` (T,), the surface under the body's centre (z = 0 on flat ground).
 
     Zero or negative means the body touched (or sank into) the ground.
     """
-    return float(np.min(body_lowest_z_m(body_pos_m, body_quat, robot)))
+    return float(np.min(body_lowest_z_m(body_pos_m, body_quat, robot) - ground_height_m))

@@ -64,7 +64,7 @@ class Metrics:
     yaw_change_rad: float
     """Heading change (left turn positive) (rad)."""
     com_z_std_m: float
-    """Standard deviation of the COM height, sigma_z (m)."""
+    """Standard deviation of the COM height above the ground level, sigma_z (m)."""
     com_z_range_m: float
     """Peak-to-peak COM height (m)."""
     support_margin: float
@@ -123,8 +123,8 @@ def compute_metrics(signals: Signals, window: tuple[float, float],
         distance_m=distance_m,
         lateral_drift_m=locomotion.lateral_drift_m(com),
         yaw_change_rad=locomotion.yaw_change_rad(quat),
-        com_z_std_m=posture.com_z_std_m(com),
-        com_z_range_m=posture.com_z_range_m(com),
+        com_z_std_m=posture.com_z_std_m(com, w.body_ground_height_m),
+        com_z_range_m=posture.com_z_range_m(com, w.body_ground_height_m),
         support_margin=stability.normalised_support_margin(
             feet_xy, stance, com[:, :2], robot.tripod_inradius_m()),
         force_balance_cv=stability.force_balance_cv(balance_force[sl], stance),
@@ -134,7 +134,8 @@ def compute_metrics(signals: Signals, window: tuple[float, float],
         sinkage_m=sinkage_mean_m,
         max_sinkage_m=max_sinkage_m,
         max_joint_torque_nm=float(np.max(np.abs(w.joint_torque_nm))),
-        min_body_clearance_m=posture.min_body_clearance_m(w.body_pos_m, quat, robot),
+        min_body_clearance_m=posture.min_body_clearance_m(w.body_pos_m, quat, robot,
+                                                          w.body_ground_height_m),
         duty_factor=float(np.mean(stance)),
         stance_onsets=int(np.count_nonzero(stance_onsets(stance_full)[sl])),
     )

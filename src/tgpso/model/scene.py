@@ -1,9 +1,12 @@
 """Scene assembly: robot + ground patches + foot-ground contact + sensors + physics options.
 
-The ground lives here, apart from the robot: one floor geom per patch (a plane for a uniform
-ground, boxes with their top at z = 0 for a course), and for every patch whose ground model
-uses rigid contact one explicit contact pair per foot, written by the ground model (the
-spring-damper realises kp and kd in SI; see ``tgpso.ground.spring_damper``).  Because that
+The ground lives here, apart from the robot: one floor geom per flat patch (a plane for a
+uniform ground, boxes with their top at z = 0 for a course; a non-flat patch's inclined plane,
+boxes and height field come from ``tgpso.model.surface_geoms``), and for every patch whose
+ground model uses rigid contact one explicit contact pair per foot and geom, written by the
+ground model (the spring-damper realises kp and kd in SI; see ``tgpso.ground.spring_damper``).
+On a non-flat ground the robot starts parallel to the surface under it, lifted clear of any
+relief under its feet (``stand_qpos_on``).  Because that
 mapping needs each foot's ``body_invweight0``, the scene is compiled twice: once to read the
 inverse weights, once with the final pair parameters.  The <sensor> block is the robot's rows
 (from the sensor declaration) followed by the rows each ground model's measurement needs.
@@ -20,8 +23,10 @@ import numpy as np
 from tgpso.gait.trajectory import nominal_joint_angles_rad
 from tgpso.ground.base import GroundModel
 from tgpso.ground.patches import GroundLayout, Patch
+from tgpso.ground.relief import PatchShape
 from tgpso.ground.spring_damper import RigidContactSettings
 from tgpso.model.hexapod import foot_names, robot_body_xml, robot_parts_xml, sensors_xml
+from tgpso.model.surface_geoms import FLOOR_HALF_SIZE_M, patch_geoms, stand_rotation
 from tgpso.robot import DEFAULT_ROBOT, N_LEGS, RobotGeometry
 
 __all__ = [
@@ -34,6 +39,7 @@ __all__ = [
     "foot_inverse_masses",
     "layout_gravity_mps2",
     "stand_qpos",
+    "stand_qpos_on",
 ]
 
 INTEGRATORS = ("Euler", "implicit", "implicitfast", "RK4")
@@ -45,8 +51,7 @@ _CLASS_RGB = {
     None: ("0.5 0.5 0.5", "0.42 0.42 0.42"),
 }
 """Checker colours of a patch, by the terrain class its ground stands for."""
-_FLOOR_HALF_SIZE_M = 50.0
-"""Half extent of the floor (m): the plane's size, and how far an open-ended patch reaches."""
+_FLOOR_HALF_SIZE_M = FLOOR_HALF_SIZE_M
 
 
 PHYSICS_VERSION = 2
@@ -138,6 +143,20 @@ def _patch_geom_xml(i: int, patch: Patch, uniform: bool) -> str:
             'contype="0" conaffinity="0"/>')
 
 
+def _floors(layout: GroundLayout) -> list[tuple[list[str], list[str], list[str]]]:
+    """(asset rows, geom rows, geom names) of every patch, in patch order."""
+    out: list[tuple[list[str], list[str], list[str]]] = []
+    shapes = layout.shapes() if not layout.is_flat else (None,) * len(layout.patches)
+    for i, (patch, shape) in enumerate(zip(layout.patches, shapes, strict=True)):
+        name = "floor" if layout.is_uniform else f"patch{i}"
+        if shape is None or (patch.surface.is_flat and shape.z_ref_m == 0.0):
+            out.append(([], [_patch_geom_xml(i, patch, layout.is_uniform)], [name]))
+        else:
+            material = f"ground_{patch.ground.terrain_class or 'unclassed'}"
+            out.append(patch_geoms(name, shape, layout.is_uniform, material))
+    return out
+
+
 def _materials_xml(layout: GroundLayout) -> str:
     rows = []
     for cls in dict.fromkeys(g.terrain_class for g in layout.grounds()):
@@ -153,14 +172,14 @@ def _materials_xml(layout: GroundLayout) -> str:
 def _pairs_xml(layout: GroundLayout, inv_mass: list[float],
                contact: RigidContactSettings) -> str:
     rows = []
-    for i, patch in enumerate(layout.patches):
+    for patch, (_, _, names) in zip(layout.patches, _floors(layout), strict=True):
         ground = patch.ground
         if not ground.uses_rigid_contact:
             continue
-        floor = "floor" if layout.is_uniform else f"patch{i}"
-        suffix = "ground" if layout.is_uniform else f"patch{i}"
-        rows += [ground.contact_pair_xml(f"{foot}_{suffix}", foot, floor, a, contact)
-                 for foot, a in zip(foot_names(), inv_mass, strict=True)]
+        for floor in names:
+            suffix = "ground" if floor == "floor" else floor
+            rows += [ground.contact_pair_xml(f"{foot}_{suffix}", foot, floor, a, contact)
+                     for foot, a in zip(foot_names(), inv_mass, strict=True)]
     return "  <contact>\n" + "\n".join(rows) + "\n  </contact>"
 
 
@@ -202,8 +221,9 @@ def _scene_xml(robot: RobotGeometry, layout: GroundLayout, physics: PhysicsSetti
         actuators = actuators.replace("\n  </actuator>", state_actuators + "\n  </actuator>")
     qpos = " ".join(f"{v:.9g}" for v in stand_qpos)
     ctrl = " ".join([*(f"{v:.9g}" for v in stand_qpos[7:]), *["0"] * _soil_width(layout)])
-    floors = "\n".join(_patch_geom_xml(i, p, layout.is_uniform)
-                       for i, p in enumerate(layout.patches))
+    built = _floors(layout)
+    floors = "\n".join(row for _, geoms, _ in built for row in geoms)
+    hfields = "".join(f"\n{row}" for assets, _, _ in built for row in assets)
     return f"""<mujoco model="tgpso_hexapod_{layout.name}">
   <!-- Generated by tgpso from RobotGeometry and the ground (x ranges along the walk):
 {_ground_comment(layout)} -->
@@ -217,12 +237,12 @@ def _scene_xml(robot: RobotGeometry, layout: GroundLayout, physics: PhysicsSetti
     <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
   </visual>
   <asset>
-{_materials_xml(layout)}
+{_materials_xml(layout)}{hfields}
   </asset>
 {defaults}
   <worldbody>
     <light name="sun" pos="0 0 5" dir="0 0 -1" directional="true"/>
-{floors}{robot_body_xml(robot, float(stand_qpos[2]))}
+{floors}{robot_body_xml(robot, robot.stand_height_m)}
   </worldbody>
 {_pairs_xml(layout, inv_mass, physics.contact)}
 {actuators}
@@ -253,6 +273,46 @@ def stand_qpos(robot: RobotGeometry) -> np.ndarray:
     return q
 
 
+def _origin_shape(layout: GroundLayout) -> PatchShape:
+    index = int(layout.patch_index(np.array([0.0]))[0])
+    return layout.shapes()[index]
+
+
+def stand_qpos_on(robot: RobotGeometry, layout: GroundLayout, model: mujoco.MjModel
+                  ) -> np.ndarray:
+    """qpos of the nominal standing pose on ``layout``'s surface: the pose of flat ground
+    turned parallel to the plane under the origin (about the origin, which lies on it), then
+    lifted so that no foot starts below the surface under it (relief, a patch edge).  On flat
+    ground it is ``stand_qpos`` itself."""
+    q = stand_qpos(robot)
+    if layout.is_flat:
+        return q
+    rotation = stand_rotation(_origin_shape(layout))
+    q[:3] = rotation @ q[:3]
+    mujoco.mju_mat2Quat(q[3:7], np.ascontiguousarray(rotation).ravel())
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_kinematics(model, data)
+    r = robot.leg.foot_radius_m
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f) for f in foot_names()]
+    feet = data.site_xpos[ids]
+    sole = layout.sole_height_m(feet[:, 0], feet[:, 1], r)
+    q[2] += max(0.0, float(np.max(sole - (feet[:, 2] - r))))
+    return q
+
+
+def check_surfaces(layout: GroundLayout, robot: RobotGeometry) -> None:
+    """ValueError (one line) for a surface the robot's feet cannot resolve: roughness of a
+    wavelength below the foot's diameter."""
+    foot_m = 2 * robot.leg.foot_radius_m
+    for patch in layout.patches:
+        s = patch.surface
+        if s.roughness_rms_m > 0 and s.roughness_wavelength_m < foot_m:
+            raise ValueError(f"terrain {patch.ground.name}: surface roughness_wavelength_m "
+                             f"{s.roughness_wavelength_m:g} m is below the foot's diameter "
+                             f"({foot_m:g} m)")
+
+
 def foot_inverse_masses(model: mujoco.MjModel) -> list[float]:
     """Translational ``body_invweight0`` of each foot body (1/kg)."""
     ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n) for n in foot_names()]
@@ -271,10 +331,12 @@ def build_scene(
         raise ValueError("scene: deformable soil advances its state once per step; RK4 "
                          "evaluates forces four times a step: use Euler, implicit or "
                          "implicitfast")
+    check_surfaces(layout, robot)
     q0 = stand_qpos(robot)
     first = mujoco.MjModel.from_xml_string(
         _scene_xml(robot, layout, physics, [1.0] * N_LEGS, q0))
     inv_mass = foot_inverse_masses(first)
+    q0 = stand_qpos_on(robot, layout, first)
     xml = _scene_xml(robot, layout, physics, inv_mass, q0)
     model = mujoco.MjModel.from_xml_string(xml)
     if not np.allclose(foot_inverse_masses(model), inv_mass, rtol=1e-12):
