@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
         result = evaluator.evaluate_one(gait)
     record = result.to_dict()
     if args.json:
+        record.update(result.surface_dict())
         record["thresholds"] = {"sand_m": settings.thresholds.sand_m,
                                 "clay_m": settings.thresholds.clay_m,
                                 "source": settings.thresholds.source}
@@ -64,13 +65,28 @@ def run(args: argparse.Namespace) -> int:
         record["versions"] = versions()
         print(dumps(record))
     else:
-        print(format_table(result))
+        print(format_table(result, surface=not args.terrain.surface.is_flat))
     return 0
 
 
-def format_table(result: Evaluation) -> str:
-    """A readable two-column table of one evaluation."""
+_SURFACE_ROWS = (
+    ("path_speed_mps", "speed along the path (m/s)", "{:.4f}"),
+    ("potential_energy_j", "potential energy m g dz (J)", "{:.1f}"),
+    ("cot_net", "cost of transport net of m g dz", "{:.3f}"),
+    ("pitch_mean_deg", "mean body pitch (deg, nose up)", "{:.2f}"),
+    ("roll_mean_deg", "mean body roll (deg, left up)", "{:.2f}"),
+    ("outcome", "outcome", "{}"),
+)
+"""Rows shown for a non-flat surface (the table of flat ground is as it was)."""
+
+
+def format_table(result: Evaluation, surface: bool = False) -> str:
+    """A readable two-column table of one evaluation (``surface``: with the incline rows)."""
     r = result.to_dict()
+    rows: tuple[tuple[str, str, str], ...] = _TABLE_ROWS
+    if surface:
+        r |= result.surface_dict()
+        rows = (*_TABLE_ROWS[:2], *_SURFACE_ROWS[:3], *_TABLE_ROWS[2:], *_SURFACE_ROWS[3:])
     g = result.gait
     lines = [
         f"terrain {r['terrain']} (detected: {r['detected_terrain']})   "
@@ -79,7 +95,7 @@ def format_table(result: Evaluation) -> str:
         f"{g.ideal_speed_mps:.3f} m/s",
         f"window {r['window_start_s']:.2f}-{r['window_stop_s']:.2f} s of walking",
     ]
-    for key, label, fmt in _TABLE_ROWS:
+    for key, label, fmt in rows:
         value = r.get(key, math.nan)
         text = "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else (
             fmt.format(value))

@@ -106,7 +106,8 @@ class Evaluator:
             if trace.qpos is None:
                 return result
             return Evaluation(result.gait, result.terrain, result.detected_terrain,
-                              result.metrics, result.reward, result.window_s, trace.qpos)
+                              result.metrics, result.reward, result.window_s, trace.qpos,
+                              result.incline)
 
         # Longest first (stable on ties) so that the threads finish together.
         order = sorted(range(len(gaits)), key=lambda b: -self.n_steps(gaits[b]))

@@ -22,7 +22,9 @@ from tgpso.metrics.constraints import (
     ConstraintLimits,
     violated_constraints,
 )
+from tgpso.metrics.incline import InclineMetrics, incline_metrics
 from tgpso.metrics.summary import DEFAULT_SETTINGS, Metrics, MetricsSettings, compute_metrics
+from tgpso.metrics.window import window_slice
 from tgpso.model.scene import PhysicsSettings
 from tgpso.reward import (
     DEFAULT_CONSTANTS,
@@ -87,6 +89,23 @@ class Evaluation:
     window_s: tuple[float, float]
     qpos: np.ndarray | None = field(default=None, repr=False, compare=False)
     """(T, nq) generalised positions every step, when the evaluator was asked to record them."""
+    incline: InclineMetrics | None = field(default=None, repr=False, compare=False)
+    """Progress along the path, the potential-energy term, pitch and roll, fell / stuck
+    (``tgpso.metrics.incline``): reported beside the record, not in it (None: not measured)."""
+
+    @property
+    def outcome(self) -> str:
+        """"failed" (the simulation), else the walk's: "walked", "fell" or "stuck"."""
+        if self.incline is None:
+            return "failed"
+        return self.incline.outcome
+
+    def surface_dict(self) -> dict[str, Any]:
+        """The incline metrics and the outcome (what ``tgpso evaluate --json`` adds to the
+        record; None values when nothing was measured)."""
+        keys = [f.name for f in dataclasses.fields(InclineMetrics) if f.name != "outcome"]
+        values = self.incline.to_dict() if self.incline is not None else dict.fromkeys(keys)
+        return {**{k: values[k] for k in keys}, "outcome": self.outcome}
 
     @property
     def failed(self) -> bool:
@@ -127,7 +146,10 @@ def score(gait: GaitParams, ground: GroundModel, signals: Signals | None, reason
         )
     else:
         reward = compute_reward(metrics, weights, violations, s.reward, s.policy)
-    return Evaluation(gait, ground.name, detected, metrics, reward, window)
+    incline = incline_metrics(signals.select(window_slice(signals.time_s, window)),
+                              metrics.energy_j, robot.total_mass_kg, gait.period_s,
+                              metrics.min_body_clearance_m, s.metrics.min_distance_m)
+    return Evaluation(gait, ground.name, detected, metrics, reward, window, incline=incline)
 
 
 def _true_class(ground: GroundModel) -> str:

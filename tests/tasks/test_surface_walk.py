@@ -1,0 +1,29 @@
+"""Walking the fixed gait on rigid slopes: the COM climbs as the slope says."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import pytest
+
+from tgpso.gait.params import GaitParams
+from tgpso.ground import TERRAIN_PRESETS
+from tgpso.ground.surface import Surface
+from tgpso.tasks import Evaluator
+
+GAIT = GaitParams(0.18, 0.07, 1.0)
+
+
+@pytest.mark.parametrize("slope_deg", [10.0, -10.0])
+def test_on_a_10_degree_slope_the_com_rises_by_distance_times_sin(slope_deg: float) -> None:
+    hill = replace(TERRAIN_PRESETS["rock"], surface=Surface(slope_deg=slope_deg))
+    with Evaluator(hill) as ev:
+        result = ev.evaluate_one(GAIT)
+    assert not result.failed and result.outcome == "walked"
+    inc = result.incline
+    assert inc is not None and inc.path_distance_m > 0.3
+    rise_m = inc.potential_energy_j / (ev.robot.total_mass_kg * 9.81)
+    expected_m = inc.path_distance_m * math.sin(math.radians(slope_deg))
+    assert rise_m == pytest.approx(expected_m, rel=0.05)
+    assert inc.pitch_mean_deg == pytest.approx(slope_deg, abs=1.5)
