@@ -11,7 +11,7 @@ import pytest
 
 from tgpso.ground import TERRAIN_PRESETS, GroundLayout, load_terrain_toml
 from tgpso.ground.courses import course_from_toml
-from tgpso.ground.relief import RELIEF_START_M, relief_grid
+from tgpso.ground.relief import RELIEF_START_M, STEPS_START_M, relief_grid
 from tgpso.ground.surface import FLAT, Surface, surface_from_table
 
 ROCK = TERRAIN_PRESETS["rock"]
@@ -97,7 +97,11 @@ def test_roughness_is_band_limited_seeded_and_of_its_rms() -> None:
 def test_steps_and_obstacles_lie_ahead_of_the_start() -> None:
     steps = GroundLayout.uniform(replace(ROCK, surface=Surface(step_height_m=0.1,
                                                                step_run_m=0.5)))
-    x = np.array([0.0, 0.9, RELIEF_START_M + 0.25, RELIEF_START_M + 0.75, 20.0])
-    np.testing.assert_allclose(steps.surface_height_m(x), [0, 0, 0, 0.1, 1.6], atol=1e-12)
-    blocks = relief_grid(Surface(obstacle_height_m=0.1, obstacle_density=2.0, seed=1), 1.0, 9.0)
+    x = np.array([0.0, STEPS_START_M - 0.05, STEPS_START_M + 0.05, STEPS_START_M + 0.55, 20.0])
+    np.testing.assert_allclose(steps.surface_height_m(x), [0, 0, 0.1, 0.2, 1.7], atol=1e-12)
+    np.testing.assert_allclose(steps.level_m(x, np.zeros(5)), [0, 0, 0.1, 0.2, 1.7], atol=1e-12)
+    blocks = relief_grid(Surface(obstacle_height_m=0.1, obstacle_density=2.0, seed=1),
+                         RELIEF_START_M, 9.0)
     assert 0.05 <= blocks.heights_m.max() <= 0.1 and np.mean(blocks.heights_m > 0) > 0.01
+    pad = blocks.at(*np.meshgrid(np.linspace(-0.9, 0.9, 50), np.linspace(-0.9, 0.9, 50)))
+    assert np.all(pad == 0.0)  # nothing under the standing robot

@@ -6,12 +6,14 @@ over a bounded region of the patch (``ReliefGrid``; a MuJoCo height field in the
 planes join at the patch boundaries (y = 0), and the whole layout is shifted so that the
 surface passes through the origin, where the robot stands.
 
-Relief region: the patch's x range cut to [``RELIEF_START_M``, ``RELIEF_STOP_M``] (the robot
-settles on the bare plane around x = 0: its feet reach 0.83 m forward; an open-ended patch's
-relief ends where no evaluation walks), ``RELIEF_HALF_WIDTH_M`` to either side.  Roughness
-fades in and out over one wavelength at the region's ends so the grid meets the plane; a
-staircase leaves its accumulated rise to the rest of the patch and to the patches after it;
-obstacles stay inside the region.  Pure NumPy; the same surface gives the same heights.
+Relief region: the patch's x range cut to [``RELIEF_START_M``, ``RELIEF_STOP_M``] (from
+behind the standing robot, whose feet reach 0.83 m either way, to where no evaluation walks),
+``RELIEF_HALF_WIDTH_M`` to either side.  Roughness fades in and out over one wavelength at the
+region's ends so the grid meets the plane; a staircase's first riser is at ``STEPS_START_M``
+(or the region's start, if later: the robot starts on a landing) and it leaves its
+accumulated rise to the rest of the patch and to the patches after it; obstacles stay inside
+the region and off the standing robot's footprint (``START_PAD_HALF_M``).  Pure NumPy; the
+same surface gives the same heights.
 """
 
 from __future__ import annotations
@@ -28,14 +30,20 @@ __all__ = [
     "RELIEF_HALF_WIDTH_M",
     "RELIEF_START_M",
     "RELIEF_STOP_M",
+    "START_PAD_HALF_M",
+    "STEPS_START_M",
     "PatchShape",
     "ReliefGrid",
     "plane_axes",
     "relief_grid",
 ]
 
-RELIEF_START_M = 1.0
-"""Relief starts this far ahead of the start (m): the robot settles on the bare plane."""
+RELIEF_START_M = -1.0
+"""Where relief may start along x (m): behind the standing robot's rear feet."""
+STEPS_START_M = 0.9
+"""A staircase's first riser, just ahead of the standing robot's front feet (m)."""
+START_PAD_HALF_M = 0.95
+"""No obstacle on the square |x|, |y| <= this (m): where the robot stands at the start."""
 RELIEF_STOP_M = 9.0
 """The far end of an open-ended patch's relief (m): past every protocol's walk."""
 RELIEF_HALF_WIDTH_M = 2.0
@@ -137,11 +145,22 @@ def _obstacles(surface: Surface, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         height = surface.obstacle_height_m * rng.uniform(*_OBSTACLE_HEIGHT_SHARE)
         cx = rng.uniform(x0 + side, x1 - side) if x1 - x0 > 2 * side else (x0 + x1) / 2
         cy = rng.uniform(y0 + side, y1 - side)
+        reach = START_PAD_HALF_M + side / 2
+        if abs(cx) < reach and abs(cy) < reach:
+            continue  # on the standing robot's footprint
         cols = np.abs(x - cx) <= side / 2
         rows = np.abs(y - cy) <= side / 2
         block = layer[np.ix_(rows, cols)]
         layer[np.ix_(rows, cols)] = np.maximum(block, height)
     return layer
+
+
+def _treads(surface: Surface, x: np.ndarray, x0_m: float) -> np.ndarray:
+    """Risers climbed at each x: one at the first riser (``STEPS_START_M`` or the region's
+    start), one more every ``step_run_m``."""
+    first = max(x0_m, STEPS_START_M)
+    climbed = np.floor((x - first) / surface.step_run_m + 1e-9) + 1.0
+    return np.where(x >= first, climbed, 0.0)
 
 
 @functools.lru_cache(maxsize=32)
@@ -156,7 +175,7 @@ def relief_grid(surface: Surface, x0_m: float, x1_m: float) -> ReliefGrid:
     heights = np.zeros((ny, nx))
     rise = 0.0
     if surface.step_height_m != 0.0:
-        treads = np.floor((x - x0_m) / surface.step_run_m + 1e-9)
+        treads = _treads(surface, x, x0_m)
         heights += surface.step_height_m * treads[None, :]
         rise = float(surface.step_height_m * treads[-1])
     if surface.roughness_rms_m > 0:
@@ -196,8 +215,9 @@ class PatchShape:
         s, grid = self.surface, self.relief
         if grid is None or s.step_height_m == 0.0:
             return base
-        x = np.clip(np.asarray(x_m, dtype=float), grid.x0_m, grid.x1_m)
-        return base + s.step_height_m * np.floor((x - grid.x0_m) / s.step_run_m + 1e-9)
+        x = np.asarray(x_m, dtype=float)
+        treads = _treads(s, np.clip(x, grid.x0_m, grid.x1_m), grid.x0_m)
+        return base + s.step_height_m * np.where(x < grid.x0_m, 0.0, treads)
 
     def end_height_m(self) -> float:
         """Height at the patch's end, y = 0, with a staircase's rise (where the next starts)."""

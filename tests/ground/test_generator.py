@@ -1,0 +1,56 @@
+"""The terrain generator: families, difficulty ranges, the same seed the same bytes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tgpso.cli import main
+from tgpso.ground import load_terrain_toml
+from tgpso.ground.generator import FAMILIES, family_surface, terrain_toml
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_a_generated_file_reads_back_as_its_surface(family: str, tmp_path: Path) -> None:
+    text = terrain_toml(family, 0.5, 11)
+    assert text == terrain_toml(family, 0.5, 11)  # same arguments, same bytes
+    path = tmp_path / "t.toml"
+    path.write_text(text)
+    ground = load_terrain_toml(path)
+    assert ground.surface == family_surface(family, 0.5, 11)
+    assert ground.surface.is_flat == (family == "flat")
+    assert ground.terrain_class == "rock" and ground.name == f"{family}-d0.5-s11"
+
+
+def test_difficulty_maps_to_the_documented_ranges() -> None:
+    assert abs(family_surface("slope", 1.0, 0).slope_deg) == 25.0
+    assert family_surface("rough", 1.0, 0).roughness_rms_m == pytest.approx(0.05)
+    assert abs(family_surface("steps", 1.0, 0).step_height_m) == pytest.approx(0.12)
+    assert family_surface("obstacles", 1.0, 0).obstacle_height_m == pytest.approx(0.15)
+    assert all(family_surface(f, 0.0, 5).is_flat for f in FAMILIES)
+    signs = {family_surface("slope", 0.5, s).slope_deg > 0 for s in range(20)}
+    assert signs == {True, False}  # the seed picks up or down
+    assert terrain_toml("rough", 0.5, 1) != terrain_toml("rough", 0.5, 2)
+
+
+def test_cli_writes_the_file_and_refuses_soil_on_a_surface(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "g.toml"
+    assert main(["terrains", "--generate", "steps", "--difficulty", "0.3", "--seed", "2",
+                 "--out", str(out)]) == 0
+    assert out.read_text() == terrain_toml("steps", 0.3, 2)
+    assert main(["terrains", "--generate", "flat", "--difficulty", "0.3", "--seed", "2",
+                 "--soil", "dry-sand", "--out", str(tmp_path / "s.toml")]) == 0
+    assert load_terrain_toml(tmp_path / "s.toml").model == "bekker-wong"
+    capsys.readouterr()
+    for argv, words in (
+            (["--generate", "slope", "--difficulty", "0.5", "--seed", "1", "--soil", "dry-sand"],
+             "soil surfaces are not supported yet"),
+            (["--generate", "cliff", "--difficulty", "0.5", "--seed", "1"], "unknown family"),
+            (["--generate", "rough", "--difficulty", "1.5", "--seed", "1"], "in [0, 1]"),
+            (["--generate", "rough", "--seed", "1"], "needs --difficulty"),
+            (["--seed", "1"], "need --generate")):
+        assert main(["terrains", *argv, "--out", str(tmp_path / "x.toml")]) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1, err
