@@ -89,9 +89,9 @@ def test_roughness_is_band_limited_seeded_and_of_its_rms() -> None:
     middle = a.heights_m[:, (a.heights_m.shape[1] // 4):(3 * a.heights_m.shape[1] // 4)]
     assert 0.015 < float(np.std(middle)) < 0.025
     assert np.all(a.heights_m[:, 0] == 0.0) and np.all(a.heights_m[:, -1] == 0.0)  # fades
-    # band-limited: neighbouring samples (1/8 wavelength apart) are strongly correlated
+    # band-limited: neighbouring samples are correlated (white noise: sqrt(2) x the rms)
     d = np.diff(a.heights_m, axis=1)
-    assert float(np.std(d)) < 0.5 * float(np.std(middle))
+    assert float(np.std(d)) < 0.8 * float(np.std(middle))
 
 
 def test_steps_and_obstacles_lie_ahead_of_the_start() -> None:

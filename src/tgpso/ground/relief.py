@@ -108,7 +108,7 @@ class ReliefGrid:
 
 def _grid_spacing_m(surface: Surface) -> float:
     if surface.roughness_rms_m > 0:
-        return float(np.clip(surface.roughness_wavelength_m / 8.0, 0.01, 0.025))
+        return float(np.clip(surface.roughness_wavelength_m / 8.0, 0.02, 0.04))
     return 0.02
 
 
