@@ -76,3 +76,13 @@ def test_a_wavelength_below_the_foot_is_refused() -> None:
     with pytest.raises(ValueError, match="below the foot's diameter"):
         build_scene(replace(ROCK, surface=Surface(roughness_rms_m=0.01,
                                                   roughness_wavelength_m=0.04)))
+
+
+def test_soil_lifted_off_z_0_by_a_slope_before_it_is_refused() -> None:
+    from tgpso.ground import SOIL_PRESETS
+
+    hill = replace(ROCK, surface=Surface(slope_deg=10.0))
+    layout = GroundLayout.from_lengths([(ROCK, 1.0), (hill, 2.0),
+                                        (SOIL_PRESETS["dry-sand"], 2.0)])
+    with pytest.raises(ValueError, match="soil must lie at z = 0"):
+        build_scene(layout)
