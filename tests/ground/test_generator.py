@@ -54,3 +54,25 @@ def test_cli_writes_the_file_and_refuses_soil_on_a_surface(
         assert main(["terrains", *argv, "--out", str(tmp_path / "x.toml")]) == 2
         err = capsys.readouterr().err
         assert words in err and err.count("\n") == 1, err
+
+
+def test_evaluate_reports_surface_metrics_and_refuses_bad_surfaces_in_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    hill = tmp_path / "hill.toml"
+    hill.write_text(terrain_toml("slope", 0.4, 0))
+    assert main(["evaluate", "--terrain", str(hill), "--gait", "0.18,0.07,1", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert record["outcome"] == "walked" and record["potential_energy_j"] != 0.0
+    assert abs(record["pitch_mean_deg"]) == pytest.approx(10.0, abs=1.0)
+    base = terrain_toml("flat", 0.0, 0)
+    for surface, words in (("slope_deg = 40.0", "within +-30"),
+                           ("roughness_rms_m = -0.01", "roughness_rms_m must be in"),
+                           ("roughness_rms_m = 0.01\nroughness_wavelength_m = 0.04",
+                            "below the foot's diameter")):
+        bad = tmp_path / "bad.toml"
+        bad.write_text(f"{base}\n[surface]\n{surface}\n")
+        assert main(["evaluate", "--terrain", str(bad), "--gait", "0.18,0.07,1"]) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1, err

@@ -27,3 +27,15 @@ def test_on_a_10_degree_slope_the_com_rises_by_distance_times_sin(slope_deg: flo
     expected_m = inc.path_distance_m * math.sin(math.radians(slope_deg))
     assert rise_m == pytest.approx(expected_m, rel=0.05)
     assert inc.pitch_mean_deg == pytest.approx(slope_deg, abs=1.5)
+
+
+def test_a_rough_walk_is_the_same_bits_for_the_same_seed() -> None:
+    rough = replace(TERRAIN_PRESETS["rock"], surface=Surface(roughness_rms_m=0.02, seed=5))
+    results = []
+    for _ in range(2):
+        with Evaluator(rough) as ev:
+            results.append(ev.evaluate_one(GAIT))
+    a, b = results
+    assert a.to_dict() == b.to_dict() and a.surface_dict() == b.surface_dict()
+    with Evaluator(replace(rough, surface=Surface(roughness_rms_m=0.02, seed=6))) as ev:
+        assert ev.evaluate_one(GAIT).to_dict() != a.to_dict()  # the seed matters
