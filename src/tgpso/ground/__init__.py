@@ -7,7 +7,9 @@ compiled by ``tgpso.model``; nothing here imports MuJoCo.
   Fn = kp x + kd x' (SI mapping onto MuJoCo's solver); ``bekker_wong`` and ``soil_law``:
   deformable soil (Bekker pressure-sinkage, footprints, Janosi shear, bulldozing);
   ``patches``: ``Patch``/``GroundLayout``; ``presets``: named, versioned grounds;
-  ``files``: user TOML files and ``resolve_terrain``.
+  ``files``: user TOML files and ``resolve_terrain``; ``surface``: a ground's shape (slope,
+  roughness, steps, obstacles; flat by default), ``relief``: its heights, ``generator``:
+  seeded terrain files.
 """
 
 from tgpso.ground.base import MODEL_KEY_DEFAULT, STANDARD_GRAVITY_MPS2, GroundModel
@@ -40,10 +42,12 @@ from tgpso.ground.spring_damper import (
     damping_from_ratio,
     stiffness_from_material,
 )
+from tgpso.ground.surface import FLAT, SURFACE_KEYS, Surface
 
 __all__ = [
     "BEKKER_WONG_KEYS",
     "DEFAULT_TERRAIN",
+    "FLAT",
     "GROUND_MODELS",
     "LUNAR_GRAVITY_MPS2",
     "MARS_GRAVITY_MPS2",
@@ -53,6 +57,7 @@ __all__ = [
     "SOIL_PRESETS_VERSION",
     "SPRING_DAMPER_KEYS",
     "STANDARD_GRAVITY_MPS2",
+    "SURFACE_KEYS",
     "TERRAIN_PRESETS",
     "TERRAIN_PRESETS_VERSION",
     "BekkerWong",
@@ -61,6 +66,7 @@ __all__ = [
     "Patch",
     "RigidContactSettings",
     "SpringDamper",
+    "Surface",
     "cap_stiffness",
     "damping_from_ratio",
     "example_terrain_path",

@@ -51,7 +51,6 @@ _CLASS_RGB = {
     None: ("0.5 0.5 0.5", "0.42 0.42 0.42"),
 }
 """Checker colours of a patch, by the terrain class its ground stands for."""
-_FLOOR_HALF_SIZE_M = FLOOR_HALF_SIZE_M
 
 
 PHYSICS_VERSION = 2
@@ -133,13 +132,13 @@ class Scene:
 def _patch_geom_xml(i: int, patch: Patch, uniform: bool) -> str:
     material = f"ground_{patch.ground.terrain_class or 'unclassed'}"
     if uniform:
-        return (f'    <geom name="floor" type="plane" size="{_FLOOR_HALF_SIZE_M:g} '
-                f'{_FLOOR_HALF_SIZE_M:g} 0.1" material="{material}" contype="0" conaffinity="0"/>')
-    reach = 2 * _FLOOR_HALF_SIZE_M  # how far an open end extends
+        return (f'    <geom name="floor" type="plane" size="{FLOOR_HALF_SIZE_M:g} '
+                f'{FLOOR_HALF_SIZE_M:g} 0.1" material="{material}" contype="0" conaffinity="0"/>')
+    reach = 2 * FLOOR_HALF_SIZE_M  # how far an open end extends
     lo = patch.start_x_m if math.isfinite(patch.start_x_m) else patch.stop_x_m - reach
     hi = patch.stop_x_m if math.isfinite(patch.stop_x_m) else lo + reach
     return (f'    <geom name="patch{i}" type="box" pos="{(lo + hi) / 2:.9g} 0 -0.1" '
-            f'size="{(hi - lo) / 2:.9g} {_FLOOR_HALF_SIZE_M:g} 0.1" material="{material}" '
+            f'size="{(hi - lo) / 2:.9g} {FLOOR_HALF_SIZE_M:g} 0.1" material="{material}" '
             'contype="0" conaffinity="0"/>')
 
 
