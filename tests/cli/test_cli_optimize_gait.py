@@ -60,3 +60,13 @@ def test_bad_gait_settings_exit_2(
 def test_out_is_required_for_a_gait(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["optimize", "--terrain", "rock"]) == 2
     assert "--out" in capsys.readouterr().err
+
+
+def test_the_best_line_prints_a_null_cot_read_back_from_a_results_file() -> None:
+    from tgpso.cli.optimize_gait import format_best
+
+    best = {"step_length_m": 0.0, "step_height_m": 0.1, "step_frequency_hz": 1.0,
+            "reward": 0.5, "speed_mps": 0.0, "cot": None, "com_z_std_m": 0.0012}
+    line = format_best(best)
+    assert "COT inf," in line and "sigma_z 1.20 mm" in line and "reward 0.5000" in line
+    assert format_best({**best, "cot": 0.4183}).count("COT 0.418,") == 1

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from tgpso.cli.common import (
     UsageError,
@@ -84,9 +85,19 @@ def run_gait(args: argparse.Namespace) -> int:
         return 0
     print(f"{result['algorithm']} on {result['terrain']} (seed {result['seed']}): "
           f"{result['evaluations']} evaluations, {result['stop_reason']}")
-    print(f"best gait L={best['step_length_m']:.4f} m H={best['step_height_m']:.4f} m "
-          f"f={best['step_frequency_hz']:.3f} Hz: reward {best['reward']:.4f} "
-          f"(speed {best['speed_mps']:.3f} m/s, COT {best['cot']:.3f}, "
-          f"sigma_z {best['com_z_std_m'] * 1e3:.2f} mm)")
+    print(format_best(best))
     print(f"files in {args.out}")
     return 0
+
+
+def format_best(best: dict[str, Any]) -> str:
+    """The best gait's line.  A value a results file stores as null (an infinite COT, e.g.
+    a gait that makes no progress, read back from result.json) prints as inf."""
+    def num(key: str, spec: str, scale: float = 1.0) -> str:
+        value = best.get(key)
+        return "inf" if value is None else format(float(value) * scale, spec)
+
+    return (f"best gait L={num('step_length_m', '.4f')} m H={num('step_height_m', '.4f')} m "
+            f"f={num('step_frequency_hz', '.3f')} Hz: reward {num('reward', '.4f')} "
+            f"(speed {num('speed_mps', '.3f')} m/s, COT {num('cot', '.3f')}, "
+            f"sigma_z {num('com_z_std_m', '.2f', 1e3)} mm)")
