@@ -1,0 +1,304 @@
+"""``tgpso/GaitTerrain-v0``: the hexapod walks one gait cycle per step, on a terrain or course.
+
+A step takes the gait (L m, H m, f Hz) for the next cycle: the phase oscillator
+(``tgpso.gait.oscillator.GaitOscillator``) blends into it from the cycle boundary on, and the
+simulator rolls the cycle out from the state the last one ended in, exactly one decision
+interval of ``tgpso.sim.closed_loop.run_closed_loop`` (``Simulator.open_loop`` from the
+carried state, ``Simulator.trace``), with the agent in place of the controller.
+
+- observation: what the robot sensed over the cycle (``tgpso.envs.features``: on-board
+  traces only, the robot's own sinkage estimate), never simulator truth;
+- reward: the gait task's reward of the cycle (metrics -> constraints -> reward) with the
+  weights of the true class of the patch under the COM at the cycle's middle, as the course
+  task scores a cycle (``tasks/course.py``), or with ``GaitTerrainSettings.weights``;
+- ``info``: the privileged truth (true class, true stance sinkage, true sinkage of the
+  landings the robot estimated, COM x) and the reward terms (None where a value is not
+  finite, e.g. no landing in the cycle);
+- terminated: the robot fell (the rollout failed, or the body touched the ground) or, on a
+  course, the COM crossed the finish; truncated: ``episode_cycles`` cycles walked.
+
+The rollout has no random element: every ``reset`` starts from the same settled standing
+state, and the same actions give the same observations and rewards bit for bit.  The seed
+(``reset(seed=...)``, or the constructor's for the first reset) seeds ``np_random``, which
+nothing in the physics draws from.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from tgpso.control.adaptive import oracle_sinkage_m
+from tgpso.control.sensing import EstimatorSettings, estimate_sinkage
+from tgpso.envs.features import OBSERVATION_FEATURES, sensed_features, sensed_traces
+from tgpso.gait.oscillator import GaitOscillator
+from tgpso.gait.params import BOUNDS, GaitParams
+from tgpso.ground.base import GroundModel
+from tgpso.ground.courses import Course, parse_course
+from tgpso.ground.patches import GroundLayout
+from tgpso.ground.presets import TERRAIN_PRESETS
+from tgpso.metrics.constraints import DEFAULT_LIMITS, ConstraintLimits, violated_constraints
+from tgpso.metrics.summary import DEFAULT_SETTINGS, MetricsSettings, compute_metrics
+from tgpso.model.scene import PhysicsSettings
+from tgpso.reward import (
+    DEFAULT_CONSTANTS,
+    RewardConstants,
+    RewardResult,
+    compute_reward,
+    failed_reward,
+)
+from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
+from tgpso.signals import Signals
+from tgpso.sim import Simulator
+from tgpso.terrain.weights import ObjectiveWeights, weights_for
+
+__all__ = ["GaitTerrainEnv", "GaitTerrainSettings"]
+
+_CONTEXT_S = 1.0
+"""Signals kept before a scored cycle, so stance phases that began earlier are read whole
+(as ``tasks/course.py``)."""
+
+_ACTION_TOLERANCE = 1e-6
+"""An action this far outside the gait box (rounding of a float32 policy) is clipped into it;
+further out is an error."""
+
+_REWARD_TERMS = ("speed_score", "stability_score", "efficiency_score", "raw_reward", "penalty",
+                 "reward")
+
+
+@dataclass(frozen=True)
+class GaitTerrainSettings:
+    """Everything an episode depends on besides the terrain, the seed and its length."""
+
+    physics: PhysicsSettings = field(default_factory=PhysicsSettings)
+    settle_s: float = 1.0
+    metrics: MetricsSettings = DEFAULT_SETTINGS
+    limits: ConstraintLimits = DEFAULT_LIMITS
+    reward: RewardConstants = DEFAULT_CONSTANTS
+    weights: ObjectiveWeights | None = None
+    """Reward weights for every cycle; None: those of the true class under the robot."""
+    estimator: EstimatorSettings = field(default_factory=EstimatorSettings)
+    ramp_cycles: float = 1.0
+    """Start-up from standing into the first action's gait (cycles)."""
+    transition_cycles: float = 1.0
+    """Blend from one cycle's gait into the next action's (cycles)."""
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.settle_s, (int, float)) and self.settle_s >= 0):
+            raise ValueError(f"gait env: settle_s must be >= 0, got {self.settle_s!r}")
+        if not (self.ramp_cycles > 0 and self.transition_cycles > 0):
+            raise ValueError("gait env: ramp_cycles and transition_cycles must be > 0")
+
+
+def _number(value: float) -> float | None:
+    """``value``, or None when it is not finite (NaN in ``info`` would not equal itself)."""
+    return value if math.isfinite(value) else None
+
+
+def _terrain(terrain: str | GroundModel | Course) -> GroundModel | Course:
+    if isinstance(terrain, (GroundModel, Course)):
+        return terrain
+    if not isinstance(terrain, str):
+        raise ValueError(f"gait env: terrain must be a preset name, a course spec, a ground "
+                         f"model or a Course, got {type(terrain).__name__}")
+    if terrain in TERRAIN_PRESETS:
+        return TERRAIN_PRESETS[terrain]
+    try:
+        return parse_course(terrain)
+    except ValueError as exc:
+        raise ValueError(f"gait env: terrain {terrain!r} is neither a preset "
+                         f"({', '.join(TERRAIN_PRESETS)}) nor a course spec: {exc}") from None
+
+
+class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
+    """One gait cycle per step on ``terrain`` (module docstring).
+
+    ``terrain``: a preset name, a course spec (``"rock:2,dry-sand:2"`` or a course ``.toml``),
+    a ground model or a ``Course``; ``seed``: for the first ``reset`` without one;
+    ``episode_cycles``: cycles until truncation.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (gymnasium's attribute)
+
+    def __init__(self, terrain: str | GroundModel | Course = "rock", seed: int | None = None,
+                 episode_cycles: int = 20, settings: GaitTerrainSettings | None = None,
+                 robot: RobotGeometry = DEFAULT_ROBOT) -> None:
+        if isinstance(episode_cycles, bool) or not isinstance(episode_cycles, int) or (
+                episode_cycles < 1):
+            raise ValueError(f"gait env: episode_cycles must be an integer >= 1, "
+                             f"got {episode_cycles!r}")
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)
+                                 or seed < 0):
+            raise ValueError(f"gait env: seed must be an integer >= 0 or None, got {seed!r}")
+        self.settings = settings or GaitTerrainSettings()
+        self.robot, self.episode_cycles, self._seed = robot, episode_cycles, seed
+        self.terrain = _terrain(terrain)
+        if isinstance(self.terrain, Course):
+            self.layout = self.terrain.layout()
+            self.finish_x_m: float | None = self.terrain.stop_x_m
+        else:
+            self.layout = GroundLayout.uniform(self.terrain)
+            self.finish_x_m = None
+        if self.settings.weights is None:
+            missing = [p.ground.name for p in self.layout.patches
+                       if p.ground.terrain_class is None]
+            if missing:
+                raise ValueError(f"gait env: ground {', '.join(missing)} has no terrain class "
+                                 f"to take reward weights from; pass settings.weights")
+        ground = self.terrain.layout() if isinstance(self.terrain, Course) else self.terrain
+        self.sim = Simulator(ground, robot, self.settings.physics, self.settings.settle_s,
+                             nthread=1)
+        self.dt_s = self.sim.dt_s
+        self._low = np.array([b[0] for b in BOUNDS], dtype=np.float64)
+        self._high = np.array([b[1] for b in BOUNDS], dtype=np.float64)
+        self.action_space = spaces.Box(self._low, self._high, dtype=np.float64)
+        n = len(OBSERVATION_FEATURES)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (n,), dtype=np.float64)
+        self._reset_episode()
+
+    # --- episode state ------------------------------------------------------------------
+
+    def _reset_episode(self) -> None:
+        self._state = self.sim.initial_state
+        self._oscillator: GaitOscillator | None = None
+        self._parts: list[Signals] = []
+        self._steps = 0
+        self._cycles = 0
+        self._accepted_until = 0
+        self._done = False
+
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        if seed is None and self._seed is not None:
+            seed, self._seed = self._seed, None
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"gait env: reset takes no options, got {sorted(options)}")
+        self._reset_episode()
+        obs = np.zeros(len(OBSERVATION_FEATURES), dtype=np.float64)
+        x = 0.0
+        return obs, {"true_class": self._class_at(x), "x_m": x, "time_s": 0.0}
+
+    def _class_at(self, x_m: float) -> str | None:
+        patch = int(self.layout.patch_index(np.array([x_m]))[0])
+        return self.layout.patches[patch].ground.terrain_class
+
+    def _gait(self, action: np.ndarray) -> GaitParams:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (3,) or not np.all(np.isfinite(a)):
+            raise ValueError(f"gait env: action must be 3 finite numbers (L m, H m, f Hz), "
+                             f"got {np.asarray(action)!r}")
+        low, high = self._low, self._high
+        if np.any(a < low - _ACTION_TOLERANCE) or np.any(a > high + _ACTION_TOLERANCE):
+            raise ValueError(f"gait env: action {a.tolist()} outside the gait box "
+                             f"{[list(b) for b in BOUNDS]}")
+        return GaitParams.from_tuple(np.clip(a, low, high).tolist())
+
+    # --- one cycle ----------------------------------------------------------------------
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._done:
+            raise RuntimeError("gait env: the episode has ended; call reset()")
+        gait = self._gait(action)
+        s = self.settings
+        if self._oscillator is None:
+            self._oscillator = GaitOscillator(gait, self.dt_s, self.robot,
+                                              ramp_cycles=s.ramp_cycles,
+                                              transition_cycles=s.transition_cycles)
+        elif gait != self._oscillator.gait:
+            self._oscillator.request(gait)
+        cycle = self._oscillator.next_cycle()
+        targets = cycle.joint_targets_rad
+        out = self.sim.open_loop(targets[None], self._state)
+        trace = self.sim.trace(out, 0, start_step=self._steps)
+        assert trace.signals is not None
+        latest = trace.signals.copy()
+        start_step = self._steps
+        self._state = trace.final_state
+        self._steps += targets.shape[0]
+        self._cycles += 1
+        previous = self._parts[-1] if self._parts else None
+        self._keep(latest)
+        window = self._window()
+        estimates = self._landings(latest, previous, gait.period_s)
+        obs = sensed_features(sensed_traces(latest), cycle.gait_params,
+                              [e.sinkage_m for e in estimates], self.dt_s,
+                              latest.weight_n(self.robot.total_mass_kg), self.robot,
+                              s.metrics.stance)
+        first = round(window.time_s[0] / self.dt_s)
+        truths = [oracle_sinkage_m(window, e, first) for e in estimates]
+        start_s, stop_s = start_step * self.dt_s, self._steps * self.dt_s
+        mid = min(targets.shape[0] // 2, latest.n_steps - 1)
+        x = float(latest.com_pos_m[mid, 0])
+        cls = self._class_at(x)
+        weights = s.weights or (weights_for(cls) if cls is not None else None)
+        failure = trace.failure
+        metrics = None
+        if failure is None:
+            metrics = compute_metrics(window, (start_s, stop_s), self.robot, s.metrics)
+            if metrics.min_body_clearance_m <= s.limits.min_clearance_m:
+                failure = "fell: the body touched the ground"
+        result: RewardResult
+        if failure is not None or metrics is None or weights is None:
+            result = failed_reward(failure or "no weights", weights, (), s.reward)
+        else:
+            violations = violated_constraints(metrics, s.limits, self.robot)
+            result = compute_reward(metrics, weights, violations, s.reward)
+        finished = (self.finish_x_m is not None
+                    and float(latest.com_pos_m[-1, 0]) >= self.finish_x_m)
+        terminated = failure is not None or finished
+        truncated = not terminated and self._cycles >= self.episode_cycles
+        self._done = terminated or truncated
+        if not np.all(np.isfinite(obs)):  # a diverged rollout: the observation is meaningless
+            obs = np.zeros_like(obs)
+        info: dict[str, Any] = {
+            "true_class": cls,
+            "true_sinkage_m": _number(metrics.sinkage_m) if metrics is not None else None,
+            "landing_true_sinkage_m": _number(float(np.mean(truths))) if truths else None,
+            "x_m": x,
+            "time_s": stop_s,
+            "failure": failure,
+            "finished": finished,
+            "violations": result.violations,
+            "reward_terms": {k: _number(float(getattr(result, k))) for k in _REWARD_TERMS},
+        }
+        return obs, float(result.reward), terminated, truncated, info
+
+    def _keep(self, latest: Signals) -> None:
+        """Append the cycle, dropping parts that end before the scoring context."""
+        self._parts.append(latest)
+        start_s = latest.time_s[0]
+        while len(self._parts) > 1 and self._parts[1].time_s[0] <= start_s - _CONTEXT_S:
+            self._parts.pop(0)
+
+    def _window(self) -> Signals:
+        return self._parts[0] if len(self._parts) == 1 else Signals.concat(self._parts)
+
+    def _landings(self, latest: Signals, previous: Signals | None,
+                  period_s: float) -> list[Any]:
+        """The robot's sinkage estimates of the landings in the newest cycle (a tail of the
+        previous one gives them their preceding swing), as ``AdaptiveController`` senses."""
+        est = self.settings.estimator
+        margin = round((est.group_window_cycles * period_s + est.stance.bridge_gap_s + 0.02)
+                       / self.dt_s)
+        window = latest
+        if previous is not None:
+            tail = min(previous.n_steps, margin + round(period_s / self.dt_s))
+            window = Signals.concat([previous.select(slice(-tail, None)), latest])
+        first = round(window.time_s[0] / self.dt_s)
+        until = max(self._accepted_until, first + window.n_steps - margin)
+        estimates = estimate_sinkage(window.joint_pos_rad, window.body_quat,
+                                     window.foot_force_n, self.dt_s, period_s, first,
+                                     self._accepted_until, until, self.robot, est,
+                                     window.gravity_mps2)
+        self._accepted_until = until
+        return estimates
+
+    def close(self) -> None:
+        self.sim.close()
+        super().close()

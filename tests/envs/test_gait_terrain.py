@@ -1,0 +1,130 @@
+"""tgpso/GaitTerrain-v0: the Gymnasium contract, bit-for-bit resets, sensed vs privileged."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import tgpso.envs as envs
+from tgpso.envs.features import PRIVILEGED_TRACES, SENSED_TRACES, sensed_traces
+from tgpso.signals import SENSORS
+
+GAIT = np.array([0.18, 0.07, 2.0])
+"""A fast gait (2 Hz: a cycle is 0.5 s of simulation) to keep the tests short."""
+
+
+@pytest.fixture(scope="module")
+def env() -> envs.GaitTerrainEnv:
+    e = envs.GaitTerrainEnv("rock", seed=3, episode_cycles=3)
+    yield e
+    e.close()
+
+
+def _episode(env: envs.GaitTerrainEnv, seed: int, actions: list[np.ndarray]):
+    obs0, _ = env.reset(seed=seed)
+    out = [obs0]
+    rewards = []
+    infos = []
+    for a in actions:
+        obs, r, term, trunc, info = env.step(a)
+        out.append(obs)
+        rewards.append(r)
+        infos.append(info)
+        if term or trunc:
+            break
+    return np.array(out), np.array(rewards), infos
+
+
+def test_check_env_passes(env: envs.GaitTerrainEnv) -> None:
+    check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_reset_with_a_seed_then_same_actions_is_bit_for_bit(env: envs.GaitTerrainEnv) -> None:
+    actions = [GAIT, np.array([0.12, 0.05, 1.8]), GAIT]
+    obs_a, rew_a, info_a = _episode(env, 7, actions)
+    obs_b, rew_b, info_b = _episode(env, 7, actions)
+    assert obs_a.shape == (4, len(envs.OBSERVATION_FEATURES))
+    assert np.array_equal(obs_a, obs_b) and np.array_equal(rew_a, rew_b)
+    assert [i["reward_terms"] for i in info_a] == [i["reward_terms"] for i in info_b]
+    # the episode moved and was scored: the rock's weights gave a positive reward
+    assert info_a[-1]["x_m"] > 0.2 and np.all(rew_a > 0)
+    # a different gait gives a different observation (the comparison above can fail)
+    obs_c, _, _ = _episode(env, 7, [GAIT, np.array([0.05, 0.03, 1.8]), GAIT])
+    assert not np.array_equal(obs_a[2], obs_c[2])
+
+
+def test_truncates_at_the_episode_length_and_info_carries_the_truth(
+        env: envs.GaitTerrainEnv) -> None:
+    env.reset(seed=0)
+    flags = [env.step(GAIT)[2:4] for _ in range(3)]
+    assert flags == [(False, False), (False, False), (False, True)]
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(GAIT)
+    env.reset(seed=0)
+    _, reward, _, _, info = env.step(GAIT)
+    assert info["true_class"] == "rock"
+    assert np.isfinite(info["true_sinkage_m"])
+    assert info["reward_terms"]["reward"] == reward
+
+
+def test_the_observation_reads_no_privileged_trace(env: envs.GaitTerrainEnv) -> None:
+    """Checked three ways: the declared split covers every trace with no overlap and names the
+    ground's truth and world positions privileged; the features get only the sensed traces;
+    and an episode whose privileged traces are poisoned (NaN) observes exactly the same."""
+    names = {c.name for c in SENSORS}
+    assert set(SENSED_TRACES) | set(PRIVILEGED_TRACES) == names
+    assert not set(SENSED_TRACES) & set(PRIVILEGED_TRACES)
+    assert {"ground_height_m", "body_ground_height_m", "foot_pos_m"} <= set(PRIVILEGED_TRACES)
+    assert not any(("sinkage" in f and f != "est_sinkage_m") or "class" in f or "ground" in f
+                   for f in envs.OBSERVATION_FEATURES)
+
+    env.reset(seed=0)
+    clean = [env.step(GAIT)[0] for _ in range(2)]
+
+    def poisoned(signals):
+        nan = {n: np.full_like(getattr(signals, n), np.nan) for n in PRIVILEGED_TRACES}
+        traces = sensed_traces(dataclasses.replace(signals, **nan))
+        assert set(traces) == set(SENSED_TRACES)
+        return traces
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(envs.gait_terrain, "sensed_traces", poisoned)
+    try:
+        env.reset(seed=0)
+        dirty = [env.step(GAIT)[0] for _ in range(2)]
+    finally:
+        mp.undo()
+    assert np.all(np.isfinite(clean)) and np.array_equal(np.array(clean), np.array(dirty))
+
+
+def test_bad_input_is_a_clear_error(env: envs.GaitTerrainEnv) -> None:
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="outside the gait box"):
+        env.step(np.array([0.5, 0.07, 1.0]))
+    with pytest.raises(ValueError, match="3 finite numbers"):
+        env.step(np.array([0.1, np.nan, 1.0]))
+    with pytest.raises(ValueError, match="3 finite numbers"):
+        env.step(np.array([0.1, 0.05]))
+    with pytest.raises(ValueError, match="neither a preset"):
+        envs.GaitTerrainEnv("no-such-soil")
+    with pytest.raises(ValueError, match="episode_cycles"):
+        envs.GaitTerrainEnv("rock", episode_cycles=0)
+    with pytest.raises(ValueError, match="seed"):
+        envs.GaitTerrainEnv("rock", seed=-1)
+
+
+def test_gymnasium_make_builds_the_registered_env() -> None:
+    assert envs.GAIT_TERRAIN_ID in gymnasium.registry
+    e = gymnasium.make(envs.GAIT_TERRAIN_ID, terrain="rock", episode_cycles=2)
+    try:
+        assert isinstance(e.unwrapped, envs.GaitTerrainEnv)
+        obs, _ = e.reset(seed=1)
+        assert e.observation_space.contains(obs)
+        obs, reward, *_ = e.step(GAIT)
+        assert e.observation_space.contains(obs) and reward > 0
+    finally:
+        e.close()
