@@ -128,3 +128,37 @@ def test_gymnasium_make_builds_the_registered_env() -> None:
         assert e.observation_space.contains(obs) and reward > 0
     finally:
         e.close()
+
+
+def test_a_course_scores_each_cycle_under_its_true_class_and_ends_at_the_finish() -> None:
+    e = envs.GaitTerrainEnv("rock:0.3,dry-sand:0.3", episode_cycles=10)
+    try:
+        e.reset(seed=0)
+        steps = []
+        while True:
+            _, _, term, trunc, info = e.step(np.array([0.2, 0.07, 2.0]))
+            steps.append(info)
+            if term or trunc:
+                break
+        assert steps[0]["true_class"] == "rock"
+        assert steps[-1]["true_class"] == "sand"  # dry-sand stands for the sand class
+        assert term and not trunc and steps[-1]["finished"] and steps[-1]["failure"] is None
+        assert len(steps) < 10
+    finally:
+        e.close()
+
+
+def test_make_vec_sync_steps_the_copies_alike() -> None:
+    vec = gymnasium.make_vec(envs.GAIT_TERRAIN_ID, num_envs=2, vectorization_mode="sync",
+                             terrain="rock", episode_cycles=2)
+    try:
+        obs, _ = vec.reset(seed=5)
+        assert obs.shape == (2, len(envs.OBSERVATION_FEATURES))
+        obs, reward, term, trunc, _ = vec.step(np.stack([GAIT, GAIT]))
+        # no random element in the rollout: both copies walk the same cycle
+        assert np.array_equal(obs[0], obs[1]) and reward[0] == reward[1] > 0
+        obs, reward, term, trunc, _ = vec.step(np.stack([GAIT, [0.05, 0.03, 2.0]]))
+        assert not np.array_equal(obs[0], obs[1])
+        assert list(trunc) == [True, True] and not term.any()
+    finally:
+        vec.close()
