@@ -162,3 +162,19 @@ def test_make_vec_sync_steps_the_copies_alike() -> None:
         assert list(trunc) == [True, True] and not term.any()
     finally:
         vec.close()
+
+
+def test_the_sensed_sinkage_tracks_the_truth_in_info_on_soft_soil() -> None:
+    """At 0.5 Hz the landings' stretch reaches back more than the scoring context: the truth
+    in info is read from the stretch the robot sensed, so it matches the estimate's feet."""
+    e = envs.GaitTerrainEnv("dry-sand", episode_cycles=3)
+    try:
+        e.reset(seed=0)
+        slow = np.array([0.18, 0.07, 0.5])
+        for _ in range(2):
+            obs, _, _, _, info = e.step(slow)
+        sensed = dict(zip(envs.OBSERVATION_FEATURES, obs, strict=True))
+        assert sensed["n_landings"] >= 1 and sensed["est_sinkage_m"] > 0.005  # it sinks
+        assert abs(sensed["est_sinkage_m"] - info["landing_true_sinkage_m"]) < 0.002
+    finally:
+        e.close()

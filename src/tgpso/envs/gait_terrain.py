@@ -17,8 +17,9 @@ carried state, ``Simulator.trace``), with the agent in place of the controller.
 - terminated: the robot fell (the rollout failed, or the body touched the ground) or, on a
   course, the COM crossed the finish; truncated: ``episode_cycles`` cycles walked.
 
-The rollout has no random element: every ``reset`` starts from the same settled standing
-state, and the same actions give the same observations and rewards bit for bit.  The seed
+``reset`` observes zeros (nothing has been sensed yet).  The rollout has no random element:
+every ``reset`` starts from the same settled standing state, and the same actions give the
+same observations and rewards bit for bit.  The seed
 (``reset(seed=...)``, or the constructor's for the first reset) seeds ``np_random``, which
 nothing in the physics draws from.
 """
@@ -34,7 +35,7 @@ import numpy as np
 from gymnasium import spaces
 
 from tgpso.control.adaptive import oracle_sinkage_m
-from tgpso.control.sensing import EstimatorSettings, estimate_sinkage
+from tgpso.control.sensing import EstimatorSettings, SinkageEstimate, estimate_sinkage
 from tgpso.envs.features import OBSERVATION_FEATURES, sensed_features, sensed_traces
 from tgpso.gait.oscillator import GaitOscillator
 from tgpso.gait.params import BOUNDS, GaitParams
@@ -225,13 +226,12 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
         previous = self._parts[-1] if self._parts else None
         self._keep(latest)
         window = self._window()
-        estimates = self._landings(latest, previous, gait.period_s)
+        estimates, sensed, sensed_first = self._landings(latest, previous, gait.period_s)
         obs = sensed_features(sensed_traces(latest), cycle.gait_params,
                               [e.sinkage_m for e in estimates], self.dt_s,
                               latest.weight_n(self.robot.total_mass_kg), self.robot,
                               s.metrics.stance)
-        first = round(window.time_s[0] / self.dt_s)
-        truths = [oracle_sinkage_m(window, e, first) for e in estimates]
+        truths = [oracle_sinkage_m(sensed, e, sensed_first) for e in estimates]
         start_s, stop_s = start_step * self.dt_s, self._steps * self.dt_s
         mid = min(targets.shape[0] // 2, latest.n_steps - 1)
         x = float(latest.com_pos_m[mid, 0])
@@ -277,12 +277,18 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
             self._parts.pop(0)
 
     def _window(self) -> Signals:
-        return self._parts[0] if len(self._parts) == 1 else Signals.concat(self._parts)
+        """The newest cycle with up to ``_CONTEXT_S`` of history before it (as the course
+        task reads a cycle's metrics)."""
+        whole = self._parts[0] if len(self._parts) == 1 else Signals.concat(self._parts)
+        start = round((self._parts[-1].time_s[0] - _CONTEXT_S) / self.dt_s)
+        skip = max(0, start - round(whole.time_s[0] / self.dt_s))
+        return whole.select(slice(skip, None)) if skip else whole
 
     def _landings(self, latest: Signals, previous: Signals | None,
-                  period_s: float) -> list[Any]:
+                  period_s: float) -> tuple[list[SinkageEstimate], Signals, int]:
         """The robot's sinkage estimates of the landings in the newest cycle (a tail of the
-        previous one gives them their preceding swing), as ``AdaptiveController`` senses."""
+        previous one gives them their preceding swing), as ``AdaptiveController`` senses;
+        with the stretch they were read from and its first sample's index."""
         est = self.settings.estimator
         margin = round((est.group_window_cycles * period_s + est.stance.bridge_gap_s + 0.02)
                        / self.dt_s)
@@ -297,7 +303,7 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
                                      self._accepted_until, until, self.robot, est,
                                      window.gravity_mps2)
         self._accepted_until = until
-        return estimates
+        return estimates, window, first
 
     def close(self) -> None:
         self.sim.close()
