@@ -43,3 +43,14 @@ def test_select_and_concat_use_every_declared_trace(make_signals) -> None:  # ty
         np.testing.assert_array_equal(getattr(again, c.name), getattr(s, c.name))
     with pytest.raises(ValueError, match="shape"):
         dataclasses.replace(s, foot_force_n=np.zeros((10, 5)))
+
+
+def test_the_declaration_marks_simulator_truth_as_privileged() -> None:
+    from tgpso.signals import PRIVILEGED_CHANNELS, SENSED_CHANNELS, SENSORS
+
+    assert set(SENSED_CHANNELS) | set(PRIVILEGED_CHANNELS) == {c.name for c in SENSORS}
+    assert not set(SENSED_CHANNELS) & set(PRIVILEGED_CHANNELS)
+    # world positions and the ground's height are truth; encoders, IMU, forces, servos sensed
+    assert {"com_pos_m", "body_pos_m", "foot_pos_m", "ground_height_m",
+            "body_ground_height_m"} == set(PRIVILEGED_CHANNELS)
+    assert {"joint_pos_rad", "body_quat", "foot_force_n"} <= set(SENSED_CHANNELS)

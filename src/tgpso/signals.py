@@ -32,6 +32,8 @@ import numpy as np
 from tgpso.robot import GRAVITY_MPS2, N_LEGS
 
 __all__ = [
+    "PRIVILEGED_CHANNELS",
+    "SENSED_CHANNELS",
     "SENSORS",
     "Channel",
     "Signals",
@@ -60,6 +62,9 @@ class Channel:
     mjcf: str = ""
     """Row template, e.g. ``'framepos objtype="site" objname="{foot}"'``; ``{foot}`` and
     ``{joint}`` expand to the item's name."""
+    privileged: bool = False
+    """Simulator truth the robot cannot measure on board (world positions, the ground's
+    height): for scoring and for the judge, never for what a controller observes."""
 
     @property
     def width(self) -> int:
@@ -69,9 +74,10 @@ class Channel:
 
 SENSORS: tuple[Channel, ...] = (
     Channel("com_pos_m", (3,), "m", "whole-robot centre of mass, world frame", "mjcf",
-            mjcf='subtreecom name="com" body="torso"'),
+            mjcf='subtreecom name="com" body="torso"', privileged=True),
     Channel("body_pos_m", (3,), "m", "body frame origin (centre of the body box), world frame",
-            "mjcf", mjcf='framepos name="body_pos" objtype="body" objname="torso"'),
+            "mjcf", mjcf='framepos name="body_pos" objtype="body" objname="torso"',
+            privileged=True),
     Channel("body_quat", (4,), "-", "body orientation, unit quaternion (w, x, y, z) (AHRS)",
             "mjcf", mjcf='framequat name="body_quat" objtype="body" objname="torso"'),
     Channel("body_gyro_radps", (3,), "rad/s", "IMU angular velocity, body frame", "mjcf",
@@ -80,7 +86,8 @@ SENSORS: tuple[Channel, ...] = (
             "mjcf", mjcf='accelerometer name="imu_acc" site="imu"'),
     Channel("foot_pos_m", (N_LEGS, 3), "m",
             "foot-centre positions, world frame (the sole is a foot radius lower)", "mjcf",
-            per="foot", mjcf='framepos name="{foot}_pos" objtype="site" objname="{foot}"'),
+            per="foot", mjcf='framepos name="{foot}_pos" objtype="site" objname="{foot}"',
+            privileged=True),
     Channel("joint_pos_rad", (3 * N_LEGS,), "rad", "joint angles (encoders), leg-major",
             "mjcf", per="joint", mjcf='jointpos name="{joint}_pos" joint="{joint}"'),
     Channel("joint_vel_radps", (3 * N_LEGS,), "rad/s", "joint angular velocities", "mjcf",
@@ -96,14 +103,19 @@ SENSORS: tuple[Channel, ...] = (
             "normal ground force on each foot, >= 0 (foot force sensors)", "ground"),
     Channel("ground_height_m", (N_LEGS,), "m",
             "height of the undisturbed ground surface under each foot: simulator truth, an "
-            "oracle the robot cannot sense", "ground"),
+            "oracle the robot cannot sense", "ground", privileged=True),
     Channel("body_ground_height_m", (), "m",
             "ground level under the body's centre (the inclined plane and its steps, without "
             "roughness and obstacles): simulator truth, zero on flat ground; the body's height "
             "and clearance are measured from it",
-            "ground"),
+            "ground", privileged=True),
 )
 """The sensor declaration, in ``Signals`` field order."""
+
+SENSED_CHANNELS: tuple[str, ...] = tuple(c.name for c in SENSORS if not c.privileged)
+"""The traces the robot measures on board (encoders, IMU/AHRS, foot force sensors, servos)."""
+PRIVILEGED_CHANNELS: tuple[str, ...] = tuple(c.name for c in SENSORS if c.privileged)
+"""The traces that are simulator truth (world positions, the ground's height)."""
 
 _BY_NAME = {c.name: c for c in SENSORS}
 

@@ -15,20 +15,16 @@ import numpy as np
 from tgpso.control.sensing import gravity_aligned_heights_m
 from tgpso.metrics.stance import StanceSettings, stance_mask
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
-from tgpso.signals import Signals
+from tgpso.signals import PRIVILEGED_CHANNELS, SENSED_CHANNELS, Signals
 
 __all__ = ["OBSERVATION_FEATURES", "PRIVILEGED_TRACES", "SENSED_TRACES", "sensed_features",
            "sensed_traces"]
 
-SENSED_TRACES: tuple[str, ...] = (
-    "body_quat", "body_gyro_radps", "body_acc_mps2", "joint_pos_rad", "joint_vel_radps",
-    "joint_torque_nm", "joint_power_w", "foot_force_n")
-"""``Signals`` fields the robot measures on board (encoders, IMU/AHRS, foot force sensors,
-servo drives)."""
+SENSED_TRACES: tuple[str, ...] = SENSED_CHANNELS
+"""``Signals`` fields the robot measures on board, as the sensor declaration marks them."""
 
-PRIVILEGED_TRACES: tuple[str, ...] = (
-    "com_pos_m", "body_pos_m", "foot_pos_m", "ground_height_m", "body_ground_height_m")
-"""``Signals`` fields that are simulator truth: world positions and the ground's height."""
+PRIVILEGED_TRACES: tuple[str, ...] = PRIVILEGED_CHANNELS
+"""``Signals`` fields that are simulator truth (``Channel.privileged``)."""
 
 OBSERVATION_FEATURES: tuple[str, ...] = (
     "gait_step_length_m",
