@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -112,6 +112,17 @@ class GroundLayout:
     def surface_height_m(self, x_m: np.ndarray, y_m: np.ndarray | None = None) -> np.ndarray:
         """Height of the undisturbed surface at each (x, y) (m; y = 0 if not given): z = 0
         everywhere on flat patches."""
+        return self._per_patch(PatchShape.height_m, x_m, y_m)
+
+    def level_m(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
+        """The ground level at each (x, y) (m): the inclined planes and their staircases,
+        without roughness and obstacles; z = 0 on flat patches."""
+        return self._per_patch(PatchShape.level_m, x_m, y_m)
+
+    def _per_patch(self, of: Callable[[PatchShape, np.ndarray, np.ndarray], np.ndarray],
+                   x_m: np.ndarray, y_m: np.ndarray | None) -> np.ndarray:
+        """``of(shape, x, y)`` of the patch each (x, y) lies on (y = 0 if not given); 0 on
+        flat ground."""
         if self.is_flat:
             return np.broadcast_to(np.float64(0.0), np.shape(x_m))
         x = np.asarray(x_m, dtype=float)
@@ -121,21 +132,7 @@ class GroundLayout:
         for k, shape in enumerate(self.shapes()):
             here = index == k
             if np.any(here):
-                out[here] = shape.height_m(x[here], y[here])
-        return out
-
-    def level_m(self, x_m: np.ndarray, y_m: np.ndarray) -> np.ndarray:
-        """The ground level at each (x, y) (m): the inclined planes and their staircases,
-        without roughness and obstacles; z = 0 on flat patches."""
-        if self.is_flat:
-            return np.broadcast_to(np.float64(0.0), np.shape(x_m))
-        x, y = np.asarray(x_m, dtype=float), np.asarray(y_m, dtype=float)
-        index = self.patch_index(x)
-        out = np.zeros(x.shape)
-        for k, shape in enumerate(self.shapes()):
-            here = index == k
-            if np.any(here):
-                out[here] = shape.level_m(x[here], y[here])
+                out[here] = of(shape, x[here], y[here])
         return out
 
     def sole_height_m(self, x_m: np.ndarray, y_m: np.ndarray, foot_radius_m: float
