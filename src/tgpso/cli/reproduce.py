@@ -47,8 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_workers(args)
     check_out_folder(args.out, "--out")
-    if args.seeds is not None:
-        at_least(args.seeds, 1, "--seeds")
+    if args.seeds is not None:  # the report's bootstrap intervals need two runs per method
+        at_least(args.seeds, 2, "--seeds")
     terrains = parse_list(args.terrains, "terrains")
     for name in terrains:  # named before the grid starts, as compare does
         try:
