@@ -1,6 +1,8 @@
-"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml`: walk a course.
+"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml|module:Class`:
+walk a course.
 
-Thin: parse -> course, gait table, thresholds, settings -> ``tgpso.tasks.course`` (and, with
+Thin: parse -> course, controller (a built-in strategy's, or a user's loaded by
+``tgpso.control.plugin``), thresholds, settings -> ``tgpso.tasks.course`` (and, with
 ``--compare``, the rivals of ``tgpso.tasks.course_strategies``) -> print.
 """
 
@@ -28,23 +30,30 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--course", required=True, metavar="SPEC|FILE.toml",
                    help="inline TERRAIN:LENGTH_M,...[@START_M] (e.g. rock:4,dry-sand:4,"
                         "wet-loam:4) or a course .toml file")
-    p.add_argument("--strategy", default="adaptive", metavar="adaptive|fixed|TABLE.toml",
+    p.add_argument("--strategy", default="adaptive",
+                   metavar="adaptive|fixed|TABLE.toml|module:Class",
                    help="adaptive (gait table by sensed class; default), fixed (the paper's "
-                        "fixed gait everywhere), or a gait table .toml used adaptively")
+                        "fixed gait everywhere), a gait table .toml used adaptively, or a "
+                        "controller of your own: module:Class or path/to/file.py:Class, "
+                        "made with no arguments (docs/USAGE.md, Writing a controller)")
     p.add_argument("--gaits", default=None, metavar="DIR",
                    help="gait table from optimize/compare/reproduce results (default: the "
                         "built-in table for the course's ground family)")
-    p.add_argument("--sensing", choices=("robot", "oracle"), default="robot",
+    p.add_argument("--sensing", choices=("robot", "oracle"), default=None,
                    help="robot: estimate from encoders, IMU and foot forces (default); oracle: "
-                        "true sinkage below the known ground plane, for comparison")
+                        "true sinkage below the known ground plane, for comparison (the "
+                        "built-in strategies)")
     p.add_argument("--thresholds", default="auto",
                    metavar="auto|estimate-table1|estimate-soil|FILE.json",
                    help="thresholds on the robot's own sinkage estimate: auto (estimate-soil "
                         "if the course has soil, else estimate-table1), estimate-table1 "
                         "(calibrated on Table 1 rock / sand / clay), estimate-soil (on rock / "
                         "dry-sand / wet-loam), or a JSON file")
-    p.add_argument("--confirm", type=int, default=3, metavar="N",
+    p.add_argument("--confirm", type=int, default=None, metavar="N",
                    help="landings of one class needed to accept it (debouncing; default 3)")
+    p.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="seed handed to the controller's reset (the built-in strategies draw "
+                        "nothing from it; default 0)")
     p.add_argument("--compare", action="store_true",
                    help="also walk the fixed gait and each class's optimum everywhere; print "
                         "the comparison table")
@@ -63,7 +72,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
+    """(strategy name, gait table): the strategy's own, or, for a user's controller, the
+    default table its --compare rivals walk."""
     from tgpso.control.gait_table import gait_table_from_results, gait_table_from_toml
+    from tgpso.control.plugin import is_controller_spec
     from tgpso.tasks.course_strategies import FIXED, FIXED_TABLE, default_table
 
     strategy = args.strategy
@@ -73,11 +85,38 @@ def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
         return FIXED, FIXED_TABLE
     if strategy.lower().endswith(".toml"):
         return "adaptive", gait_table_from_toml(strategy)
+    if strategy != "adaptive" and is_controller_spec(strategy):
+        return strategy, default_table(course)
     if strategy != "adaptive":
-        raise UsageError(f"--strategy: {strategy!r} is not adaptive, fixed or a .toml gait table")
+        raise UsageError(f"--strategy: {strategy!r} is not adaptive, fixed, a .toml gait table "
+                         "or module:Class")
     if args.gaits is not None:
         return "adaptive", gait_table_from_results(args.gaits)
     return "adaptive", default_table(course)
+
+
+def _controller(args: argparse.Namespace, strategy: str, table: Any, adaptive: Any) -> Any:
+    """The controller that walks: a built-in strategy's, or the user's ``module:Class``."""
+    from tgpso.control.plugin import load_controller
+    from tgpso.tasks.course_strategies import strategy_controller
+
+    if strategy not in ("adaptive", "fixed"):
+        return load_controller(strategy)
+    return strategy_controller(strategy, table, adaptive)
+
+
+def _check_user_flags(args: argparse.Namespace) -> None:
+    """Flags that set the built-in strategies' sensing, refused where they would be unused."""
+    if args.sensing is not None:
+        raise UsageError("--sensing sets the built-in strategies' sensing; a controller of "
+                         "your own declares any privileged traces it reads itself "
+                         "(privileged_channels)")
+    unused = [f for f, v in (("--thresholds", args.thresholds != "auto"),
+                             ("--confirm", args.confirm is not None)) if v]
+    if unused and not args.compare:
+        raise UsageError(f"{' and '.join(unused)} set the built-in strategies' detection; "
+                         "with a controller of your own they apply only to the --compare "
+                         "rivals")
 
 
 def _thresholds(text: str, course: Any) -> Any:
@@ -92,7 +131,7 @@ def _thresholds(text: str, course: Any) -> Any:
 
 
 def _check_args(args: argparse.Namespace) -> None:
-    if args.confirm < 1:
+    if args.confirm is not None and args.confirm < 1:
         raise UsageError(f"--confirm must be >= 1, got {args.confirm}")
     if args.max_time_s is not None and not (math.isfinite(args.max_time_s)
                                             and args.max_time_s > 0):
@@ -117,22 +156,30 @@ def _check_args(args: argparse.Namespace) -> None:
 def run(args: argparse.Namespace) -> int:
     from tgpso.cli.flags import check_time_step
     from tgpso.control.adaptive import AdaptiveSettings
+    from tgpso.control.protocol import description
     from tgpso.ground.courses import parse_course
-    from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
+    from tgpso.tasks.course import CourseSettings, course_simulator, walk_controller
     from tgpso.tasks.course_records import course_record
     from tgpso.tasks.course_strategies import comparison_rows, walk_rivals
 
     _check_args(args)
     course = parse_course(args.course)
     strategy, table = _table(args, course)
-    adaptive = AdaptiveSettings(_thresholds(args.thresholds, course), sensing=args.sensing,
-                                confirm_landings=args.confirm)
+    if strategy not in ("adaptive", "fixed"):
+        _check_user_flags(args)
+    adaptive = AdaptiveSettings(_thresholds(args.thresholds, course),
+                                sensing=args.sensing or "robot",
+                                confirm_landings=3 if args.confirm is None else args.confirm)
+    controller = _controller(args, strategy, table, adaptive)
+    if args.plot and not {"sensing", "thresholds"} <= set(description(controller)):
+        raise UsageError("--plot draws the sensed sinkage against the thresholds: it needs a "
+                         "controller whose describe() gives sensing and thresholds")
     settings = CourseSettings(physics=check_time_step(args.dt),
                               max_time_s=args.max_time_s)
     with course_simulator(course, settings, record_qpos=args.video is not None) as sim:
         if sim.settle_failure:
             raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
-        result = walk_course(sim, course, table, adaptive, settings, strategy)
+        result = walk_controller(sim, course, controller, settings, strategy, seed=args.seed)
         rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy)
                   if args.compare else [])
         model = sim.scene.model
@@ -182,11 +229,13 @@ def _fmt(value: Any, spec: str) -> str:
 def format_summary(record: dict[str, Any]) -> str:
     """Readable text: headline, per-patch table, comparison table when present."""
     wp = max([14, *(len(s["terrain"]) + 2 for s in record["segments"])])  # from the names
+    sensing = f", sensing {record['sensing']}" if "sensing" in record else ""
     lines = [
         f"course {record['course']['spec']} ({record['course']['length_m']:g} m), strategy "
-        f"{record['strategy']}, sensing {record['sensing']}",
-        f"gaits: {record['gait_table']['source']}",
-        f"thresholds: {record['thresholds']['source']}",
+        f"{record['strategy']}{sensing}",
+        *([f"gaits: {record['gait_table']['source']}"] if "gait_table" in record else []),
+        *([f"controller: {record['controller']}"] if "controller" in record else []),
+        *([f"thresholds: {record['thresholds']['source']}"] if "thresholds" in record else []),
         f"time {_fmt(record['time_s'], '.1f')} s, distance {_fmt(record['distance_m'], '.2f')}"
         f" m, finished {record['finished']}, fell {record['fell']}, COT "
         f"{_fmt(record['cot'], '.3f')}, mean reward {_fmt(record['mean_reward'], '.3f')}, "

@@ -1,14 +1,18 @@
 """Closed-loop rollouts: a controller chooses the next targets from the signals so far.
 
-At each decision interval the controller gets what the robot has sensed so far and returns
-the joint targets for the next interval, (n, 18) radians, or None to stop.  The interval is
-rolled out from the state the previous one ended in, so physics (and any ground state) runs
-on without a seam; only the solver's warm start begins afresh at each interval (differences
-of the order of the solver tolerance).
+At each decision interval the controller gets what the robot has sensed so far
+(``SensedSoFar``: the sensed traces only, ``tgpso.sim.sensed``; privileged ones only if it
+names them in its ``privileged_channels``) and returns the joint targets for the next
+interval, (n, 18) radians, or None to stop.  The whole record (``SignalsSoFar``, truth
+included) stays with the loop and its ``stop`` rule, the judge's (e.g. a finish line).  The
+interval is rolled out from the state the previous one ended in, so physics (and any ground
+state) runs on without a seam; only the solver's warm start begins afresh at each interval
+(differences of the order of the solver tolerance).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
@@ -17,12 +21,15 @@ from tgpso.model.scene import Scene
 from tgpso.signals import Signals
 from tgpso.sim.recording import Trace
 from tgpso.sim.rollout import RolloutOutput
+from tgpso.sim.sensed import SensedSoFar, granted_channels
 
-__all__ = ["Controller", "SignalsSoFar", "Steppable", "run_closed_loop"]
+__all__ = ["Controller", "SensedSoFar", "SignalsSoFar", "Steppable", "privileged_channels",
+           "run_closed_loop"]
 
 
 class SignalsSoFar:
-    """The record up to now: the last interval, and the whole (concatenated on demand)."""
+    """The record up to now, truth included (the judge's): the last interval, and the whole
+    (concatenated on demand)."""
 
     def __init__(self) -> None:
         self._parts: list[Signals] = []
@@ -51,11 +58,23 @@ class SignalsSoFar:
 
 
 class Controller(Protocol):
-    """Anything that returns the next interval's joint targets from the signals so far."""
+    """Anything that returns the next interval's joint targets from what it sensed so far.
 
-    def next_targets(self, so_far: SignalsSoFar, time_s: float) -> np.ndarray | None:
+    It may name privileged traces it is to be given on purpose in a ``privileged_channels``
+    attribute (a collection of ``Signals`` field names; none if it has no such attribute)."""
+
+    def next_targets(self, so_far: SensedSoFar, time_s: float) -> np.ndarray | None:
         """(n, 18) joint targets (rad) from ``time_s`` on, or None to stop."""
         ...
+
+
+def privileged_channels(controller: object) -> frozenset[str]:
+    """The privileged traces ``controller`` declares it reads (its ``privileged_channels``)."""
+    names = getattr(controller, "privileged_channels", ())
+    if isinstance(names, str):
+        raise ValueError(f"{type(controller).__name__}.privileged_channels must be a "
+                         f"collection of trace names, got the string {names!r}")
+    return frozenset(names)
 
 
 class Steppable(Protocol):
@@ -80,18 +99,24 @@ class Steppable(Protocol):
               start_step: int = 0) -> Trace: ...
 
 
-def run_closed_loop(sim: Steppable, controller: Controller, max_steps: int) -> Trace:
-    """Roll ``controller`` out on ``sim`` from its standing state for at most ``max_steps``."""
+def run_closed_loop(sim: Steppable, controller: Controller, max_steps: int, *,
+                    stop: Callable[[Signals], bool] | None = None) -> Trace:
+    """Roll ``controller`` out on ``sim`` from its standing state for at most ``max_steps``;
+    ``stop`` (the judge's rule) sees each interval's whole signals, truth included, and ends
+    the walk before the controller is asked again when it returns True."""
     if max_steps < 1:
         raise ValueError("closed loop: max_steps must be >= 1")
     so_far = SignalsSoFar()
+    sensed = SensedSoFar(granted_channels(privileged_channels(controller)))
     state = sim.initial_state
     qpos: list[np.ndarray] = []
     ground: list[np.ndarray] = []
     failure = sim.settle_failure
     steps = 0
     while failure is None and steps < max_steps:
-        targets = controller.next_targets(so_far, steps * sim.dt_s)
+        if stop is not None and so_far.latest is not None and stop(so_far.latest):
+            break
+        targets = controller.next_targets(sensed, steps * sim.dt_s)
         if targets is None:
             break
         targets = np.asarray(targets, dtype=np.float64)[: max_steps - steps]
@@ -101,7 +126,9 @@ def run_closed_loop(sim: Steppable, controller: Controller, max_steps: int) -> T
         out = sim.open_loop(targets[None], state)
         trace = sim.trace(out, 0, start_step=steps)
         assert trace.signals is not None
-        so_far.append(trace.signals.copy())
+        part = trace.signals.copy()
+        so_far.append(part)
+        sensed.append(part)
         if trace.qpos is not None:
             qpos.append(trace.qpos)
         if trace.ground_state is not None:

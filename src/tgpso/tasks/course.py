@@ -1,13 +1,18 @@
-"""The task "walk a course": run a controller over patches of ground and score the walk.
+"""The task "walk a course": run any controller over patches of ground and score the walk.
 
-The walk starts standing at x = 0 and ends when the COM crosses the finish line (or at
-``max_time_s``, or when the simulation fails).  Scoring, all from the recorded signals and
-the simulator's truth (the judge may read truth; the controller senses as the robot does):
+The controller is any ``tgpso.control.Controller`` (``walk_controller``; ``walk_course`` is
+the adaptive controller with a gait table).  It sees only what the robot senses (the closed
+loop hands it ``SensedSoFar``); the judge here reads the whole record, truth included.  The
+walk starts standing at x = 0 and ends when the COM crosses the finish line (or at
+``max_time_s``, or when the simulation fails).  Scoring, all from the recorded signals, the
+simulator's truth and the controller's decision log (one ``Decision`` per interval: what it
+detected, the gait it walked, the landings it sensed), never from a controller's internals:
 
-- per gait cycle (``CycleResult``): the patch under the COM at the cycle's middle, the class
-  the controller had detected, the gait, speed, COT, true mean stance sinkage and the reward
-  with the weights of the patch's *true* class (so strategies are judged alike whatever they
-  detect; ``reward_detected_weights`` uses the weights in force);
+- per decision interval, a gait cycle for the built-in controllers (``CycleResult``): the
+  patch under the COM at the cycle's middle, the class the controller had detected (the
+  weights in force are that class's), the gait, speed, COT, true mean stance sinkage and
+  the reward with the weights of the patch's *true* class (so strategies are judged alike
+  whatever they detect; ``reward_detected_weights`` uses the weights in force);
 - per landing (``LandingResult``): the robot's sinkage estimate against the true sinkage of
   the same feet at the same instant (the estimator's error);
 - per patch (``SegmentResult``): the class detected for most of its cycles, the detection
@@ -20,18 +25,17 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from tgpso.control.adaptive import (
-    AdaptiveController,
-    AdaptiveSettings,
-    CycleDecision,
-    Landing,
-    oracle_sinkage_m,
-)
+from tgpso.control.adaptive import AdaptiveController, AdaptiveSettings
 from tgpso.control.gait_table import GaitTable
+from tgpso.control.oracle import oracle_sinkage_m
+from tgpso.control.protocol import ControlContext, Controller, Decision, Landing, description
+from tgpso.control.stepping import Interval, Stepping
 from tgpso.ground.courses import Course
 from tgpso.ground.patches import GroundLayout
 from tgpso.metrics.constraints import DEFAULT_LIMITS, ConstraintLimits, violated_constraints
@@ -41,11 +45,11 @@ from tgpso.reward import DEFAULT_CONSTANTS, RewardConstants, compute_reward
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.signals import Signals
 from tgpso.sim import Recording, Simulator
-from tgpso.sim.closed_loop import SignalsSoFar
+from tgpso.sim.closed_loop import run_closed_loop
 from tgpso.terrain.weights import weights_for
 
 __all__ = ["CourseResult", "CourseSettings", "CycleResult", "LandingResult", "SegmentResult",
-           "course_simulator", "walk_course"]
+           "course_simulator", "walk_controller", "walk_course"]
 
 _CONTEXT_S = 1.0
 """Signals kept before a scored window, so stance phases that began earlier are read whole."""
@@ -149,8 +153,8 @@ class CourseResult:
 
     course: Course
     strategy: str
-    table: GaitTable
-    settings: AdaptiveSettings
+    description: Mapping[str, Any]
+    """The controller's settings as its ``describe()`` gives them (JSON-ready), or its class."""
     time_s: float
     """Walking time until the COM crossed the finish (s); the time walked if it did not."""
     distance_m: float
@@ -167,20 +171,8 @@ class CourseResult:
     """Wall-clock time of the simulation (s)."""
     qpos: np.ndarray | None = field(default=None, repr=False, compare=False)
     """(T, nq) generalised positions every step, when recorded (for video)."""
-
-
-class _UntilFinish:
-    """Ends the walk when the COM (simulator truth: the judge's, not the controller's) has
-    crossed the finish line."""
-
-    def __init__(self, controller: AdaptiveController, finish_x_m: float) -> None:
-        self.controller, self.finish_x_m = controller, finish_x_m
-
-    def next_targets(self, so_far: SignalsSoFar, time_s: float) -> np.ndarray | None:
-        latest = so_far.latest
-        if latest is not None and latest.com_pos_m[-1, 0] >= self.finish_x_m:
-            return None
-        return self.controller.next_targets(so_far, time_s)
+    decisions: tuple[Decision, ...] = field(default=(), repr=False, compare=False)
+    """The controller's decision log, one per interval walked."""
 
 
 def course_simulator(course: Course, settings: CourseSettings,
@@ -193,22 +185,36 @@ def course_simulator(course: Course, settings: CourseSettings,
 def walk_course(sim: Simulator, course: Course, table: GaitTable, adaptive: AdaptiveSettings,
                 settings: CourseSettings, strategy: str,
                 robot: RobotGeometry = DEFAULT_ROBOT) -> CourseResult:
-    """Walk ``course`` on ``sim`` (from ``course_simulator``) with ``table`` and score it."""
+    """Walk ``course`` on ``sim`` (from ``course_simulator``) with the adaptive controller of
+    ``table`` and score it."""
+    return walk_controller(sim, course, AdaptiveController(table, adaptive), settings,
+                           strategy, robot)
+
+
+def walk_controller(sim: Simulator, course: Course, controller: Controller,
+                    settings: CourseSettings, strategy: str,
+                    robot: RobotGeometry = DEFAULT_ROBOT, seed: int = 0) -> CourseResult:
+    """Reset ``controller`` (``ControlContext(sim.dt_s, robot, seed)``), walk ``course`` on
+    ``sim`` (from ``course_simulator``) with it and score the walk from its decision log."""
     import time
 
-    controller = AdaptiveController(table, adaptive, sim.dt_s, robot)
+    about = description(controller)
+    stepping = Stepping(controller, ControlContext(sim.dt_s, robot, seed))
+    finish_x_m = course.stop_x_m
     start = time.perf_counter()
     max_steps = round(settings.time_limit_s(course) / sim.dt_s)
-    trace = sim.closed_loop(_UntilFinish(controller, course.stop_x_m), max_steps)
+    trace = run_closed_loop(sim, stepping, max_steps,
+                            stop=lambda latest: bool(latest.com_pos_m[-1, 0] >= finish_x_m))
     wall_s = time.perf_counter() - start
     s = trace.signals
     if s is None:
         raise ValueError(f"course: the walk produced no signals ({trace.failure})")
     layout = course.layout()
     com_x = s.com_pos_m[:, 0]
-    cycles = tuple(_cycle(s, d, layout, settings, robot) for d in controller.cycles
-                   if d.start_step < s.n_steps)
-    landings = tuple(_landing(s, ln, layout) for ln in controller.landings)
+    walked = [iv for iv in stepping.intervals if iv.start_step < s.n_steps]
+    cycles = tuple(_cycle(s, k, iv, layout, settings, robot) for k, iv in enumerate(walked))
+    landings = tuple(_landing(s, ln, layout) for iv in stepping.intervals
+                     for ln in iv.decision.landings)
     crossed = np.flatnonzero(com_x >= course.stop_x_m)
     finished = crossed.size > 0
     stop = int(crossed[0]) if finished else s.n_steps - 1
@@ -221,12 +227,13 @@ def walk_course(sim: Simulator, course: Course, table: GaitTable, adaptive: Adap
     accuracy = (float(np.mean([c.detected == c.terrain_class for c in judged]))
                 if judged else math.nan)
     return CourseResult(
-        course=course, strategy=strategy, table=table, settings=adaptive,
+        course=course, strategy=strategy, description=about,
         time_s=float(s.time_s[stop]), distance_m=float(com_x[stop] - com_x[0]),
         cot=whole.cot, finished=finished, fell=bool(fell), failure=trace.failure,
         classification_accuracy=accuracy,
         mean_reward=float(np.mean([c.reward for c in cycles])) if cycles else math.nan,
-        segments=segments, cycles=cycles, landings=landings, wall_s=wall_s, qpos=trace.qpos)
+        segments=segments, cycles=cycles, landings=landings, wall_s=wall_s, qpos=trace.qpos,
+        decisions=tuple(iv.decision for iv in stepping.intervals))
 
 
 def _window_metrics(s: Signals, start_s: float, stop_s: float, robot: RobotGeometry,
@@ -238,22 +245,26 @@ def _window_metrics(s: Signals, start_s: float, stop_s: float, robot: RobotGeome
                            settings.metrics)
 
 
-def _cycle(s: Signals, d: CycleDecision, layout: GroundLayout, settings: CourseSettings,
-           robot: RobotGeometry) -> CycleResult:
-    stop_step = min(d.start_step + d.n_steps, s.n_steps)
-    start_s, stop_s = d.start_step * s.dt_s, stop_step * s.dt_s
-    mid = min((d.start_step + stop_step) // 2, s.n_steps - 1)
+def _cycle(s: Signals, index: int, iv: Interval, layout: GroundLayout,
+           settings: CourseSettings, robot: RobotGeometry) -> CycleResult:
+    """One interval scored: the controller's detection and gait from its decision, the rest
+    from the trace and the patch's truth."""
+    stop_step = min(iv.start_step + iv.n_steps, s.n_steps)
+    start_s, stop_s = iv.start_step * s.dt_s, stop_step * s.dt_s
+    mid = min((iv.start_step + stop_step) // 2, s.n_steps - 1)
     x = float(s.com_pos_m[mid, 0])
     patch = int(layout.patch_index(np.array([x]))[0])
     cls = layout.patches[patch].ground.terrain_class
     m = _window_metrics(s, start_s, stop_s, robot, settings)
     violations = violated_constraints(m, settings.limits, robot)
+    detected = iv.decision.detected
     reward = (compute_reward(m, weights_for(cls), violations, settings.reward).reward
               if cls is not None else math.nan)
-    in_force = (compute_reward(m, d.weights, violations, settings.reward).reward
-                if d.weights is not None else math.nan)
-    return CycleResult(d.index, start_s, stop_s, x, patch, cls, d.detected,
-                       *d.gait.as_tuple(), m.speed_mps, m.cot, m.sinkage_m, reward, in_force)
+    in_force = (compute_reward(m, weights_for(detected), violations, settings.reward).reward
+                if detected is not None else math.nan)
+    gait = iv.gait.as_tuple() if iv.gait is not None else (math.nan,) * 3
+    return CycleResult(index, start_s, stop_s, x, patch, cls, detected, *gait, m.speed_mps,
+                       m.cot, m.sinkage_m, reward, in_force)
 
 
 def _landing(s: Signals, landing: Landing, layout: GroundLayout) -> LandingResult:

@@ -2,8 +2,9 @@
 
 ``course_record(result)`` is the JSON-ready dict of a walk (what ``tgpso course --json``
 prints and ``tgpso.analysis.figures.course`` plots): the headline keys ``COURSE_HEADLINE``,
-``segments`` (``SEGMENT_COLUMNS``), ``cycles`` (``CYCLE_COLUMNS``) and ``landings``
-(``LANDING_COLUMNS``), each row built from its dataclass with exactly those keys.
+the course, the controller's own description (``describe()``), ``segments``
+(``SEGMENT_COLUMNS``), ``cycles`` (``CYCLE_COLUMNS``) and ``landings`` (``LANDING_COLUMNS``),
+each row built from its dataclass with exactly those keys.
 ``captions(result, fps)`` gives one ``Caption`` per video frame (time, detected class, gait).
 """
 
@@ -19,7 +20,8 @@ import numpy as np
 from tgpso.tasks.course import CourseResult, CycleResult, LandingResult, SegmentResult
 
 __all__ = ["COMPARISON_COLUMNS", "COURSE_HEADLINE", "CYCLE_COLUMNS", "LANDING_COLUMNS",
-           "SEGMENT_COLUMNS", "Caption", "captions", "comparison_row", "course_record"]
+           "SEGMENT_COLUMNS", "Caption", "captions", "comparison_row", "course_record",
+           "gaits_source"]
 
 SEGMENT_COLUMNS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(SegmentResult))
 CYCLE_COLUMNS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(CycleResult))
@@ -41,30 +43,47 @@ def _row(obj: object, columns: tuple[str, ...]) -> dict[str, Any]:
     return row
 
 
+_OWN_KEYS = frozenset({*COURSE_HEADLINE, "course", "segments", "cycles", "landings",
+                       "comparison", "versions"})
+"""Keys of the record that are the task's: a controller's description may not take them."""
+
+
 def course_record(result: CourseResult) -> dict[str, Any]:
-    """The whole walk as a JSON-ready dict (NaN stays float; the CLI writes it as null)."""
+    """The whole walk as a JSON-ready dict (NaN stays float; the CLI writes it as null): the
+    headline, the course, the controller's description (the built-in ones: sensing,
+    thresholds, debouncing, gait table), then the rows."""
     head = {k: getattr(result, k) for k in COURSE_HEADLINE}
-    a = result.settings
+    taken = sorted(_OWN_KEYS & set(result.description))
+    if taken:
+        raise ValueError(f"course record: the controller's describe() uses the record's own "
+                         f"key {', '.join(taken)}")
     return {
         **head,
         "course": result.course.as_dict(),
-        "sensing": a.sensing,
-        "sensing_note": ("robot: sinkage estimated from joint encoders (leg kinematics), IMU "
-                         "orientation and foot forces" if a.sensing == "robot" else
-                         "oracle: true sinkage below the known ground plane (simulator truth)"),
-        "thresholds": {"sand_m": a.thresholds.sand_m, "clay_m": a.thresholds.clay_m,
-                       "source": a.thresholds.source},
-        "confirm_landings": a.confirm_landings,
-        "gait_table": result.table.as_dict(),
+        **result.description,
         "segments": [_row(s, SEGMENT_COLUMNS) for s in result.segments],
         "cycles": [_row(c, CYCLE_COLUMNS) for c in result.cycles],
         "landings": [_row(ln, LANDING_COLUMNS) for ln in result.landings],
     }
 
 
+def gaits_source(result: CourseResult) -> str:
+    """What a walk's gaits were: its gait table's source, or else its controller's name."""
+    table = result.description.get("gait_table")
+    if isinstance(table, dict) and isinstance(table.get("source"), str):
+        return table["source"]
+    for key in ("gait_schedule", "controller"):
+        found = result.description.get(key)
+        if isinstance(found, dict) and isinstance(found.get("source"), str):
+            return found["source"]
+        if isinstance(found, str):
+            return found
+    return result.strategy
+
+
 def comparison_row(result: CourseResult) -> dict[str, Any]:
     """One line of the strategy comparison table."""
-    return {"strategy": result.strategy, "gaits": result.table.source,
+    return {"strategy": result.strategy, "gaits": gaits_source(result),
             "finished": result.finished, "fell": result.fell, "time_s": result.time_s,
             "distance_m": result.distance_m, "cot": result.cot,
             "mean_reward": result.mean_reward,

@@ -1,6 +1,10 @@
 """Which strategies walk a course: the default gait table, the fixed gait, and the rivals a
 comparison (``tgpso course --compare``) walks beside the strategy asked for.
 
+Each is a ``tgpso.control.Controller``: ``adaptive`` (and a gait table file) the
+``AdaptiveController`` of its table; ``fixed`` and every rival a ``GaitSchedule`` of one gait
+that runs the same ground detector without acting on it, so its detection is scored too.
+
 A comparison walks the same course on the same settled simulator, with the same sensing,
 thresholds and debouncing, and scores every walk alike (``tasks.course``); beside the strategy
 asked for it walks
@@ -18,18 +22,21 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from tgpso.control.adaptive import AdaptiveSettings
+from tgpso.control.adaptive import AdaptiveController, AdaptiveSettings
 from tgpso.control.gait_table import SOIL_GAITS, TABLE1_GAITS, GaitTable
+from tgpso.control.protocol import Controller
+from tgpso.control.scheduled import GaitSchedule
 from tgpso.gait.params import FIXED_GAIT
 from tgpso.ground.courses import Course
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.sim.simulator import Simulator
-from tgpso.tasks.course import CourseResult, CourseSettings, walk_course
+from tgpso.tasks.course import CourseResult, CourseSettings, walk_controller
 from tgpso.tasks.course_records import comparison_row
 from tgpso.terrain.classify import TerrainClass
 
 __all__ = ["FIXED", "FIXED_TABLE", "RIVAL_CLASSES", "comparison_rows", "default_table",
-           "has_soil", "rival_tables", "walk_rivals"]
+           "fixed_controller", "has_soil", "rival_tables", "strategy_controller",
+           "walk_rivals"]
 
 FIXED = "fixed"
 """The fixed-gait strategy's name."""
@@ -59,11 +66,30 @@ def rival_tables(table: GaitTable, strategy: str) -> list[tuple[str, GaitTable]]
                      for c in RIVAL_CLASSES]
 
 
+def fixed_controller(table: GaitTable, adaptive: AdaptiveSettings) -> GaitSchedule:
+    """One gait everywhere (``table`` must be uniform), sensing with ``adaptive`` for the
+    record and never switching."""
+    if not table.is_uniform:
+        raise ValueError(f"fixed gait: the table ({table.source}) has more than one gait")
+    return GaitSchedule(table.gait_for(TerrainClass.ROCK), detection=adaptive,
+                        source=table.source)
+
+
+def strategy_controller(strategy: str, table: GaitTable,
+                        adaptive: AdaptiveSettings) -> Controller:
+    """The controller of a built-in strategy: ``fixed`` walks ``table``'s one gait, any other
+    name the adaptive controller of ``table``."""
+    if strategy == FIXED:
+        return fixed_controller(table, adaptive)
+    return AdaptiveController(table, adaptive)
+
+
 def walk_rivals(sim: Simulator, course: Course, table: GaitTable, adaptive: AdaptiveSettings,
                 settings: CourseSettings, strategy: str,
                 robot: RobotGeometry = DEFAULT_ROBOT) -> list[CourseResult]:
     """Walk every rival of ``strategy`` on ``sim`` (the strategy's own simulator)."""
-    return [walk_course(sim, course, rival, adaptive, settings, name, robot)
+    return [walk_controller(sim, course, fixed_controller(rival, adaptive), settings, name,
+                            robot)
             for name, rival in rival_tables(table, strategy)]
 
 
