@@ -7,6 +7,7 @@ The notebook API (imported lazily: ``import tgpso`` loads neither MuJoCo nor Num
     r.reward.reward, r.metrics.speed_mps, r.to_dict()
     found = tgpso.optimize("rock", algorithm="tgpso", population=8, iterations=4, seed=0)
     found.best_gait, found.best_reward
+    walk = tgpso.course("rock:2,dry-sand:2", MyController())  # any tgpso.control.Controller
 
 Layers, from the bottom: ``robot``, ``signals`` (the sensor declaration), ``gait``, ``ground``,
 ``metrics``, ``terrain``, ``reward``, ``optim``; ``model`` (MJCF); ``sim`` (rollouts);
@@ -23,6 +24,7 @@ __version__ = "0.1.0"
 _LAZY = {
     "evaluate": "tgpso.api",
     "optimize": "tgpso.api",
+    "course": "tgpso.api",
     "GaitSearch": "tgpso.api",
     "GaitParams": "tgpso.gait.params",
     "FIXED_GAIT": "tgpso.gait.params",

@@ -1,4 +1,5 @@
-"""The few calls a researcher needs from a notebook: evaluate gaits, optimize a gait.
+"""The few calls a researcher needs from a notebook: evaluate gaits, optimize a gait, walk a
+course with a controller (built in, or your own: ``tgpso.control.Controller``).
 
 >>> import tgpso
 >>> result = tgpso.evaluate("sand", (0.18, 0.07, 1.0))
@@ -14,14 +15,19 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, overload
+from typing import TYPE_CHECKING, Any, overload
 
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.files import resolve_terrain
 from tgpso.tasks import Evaluation, Evaluator, EvaluatorSettings
 
-__all__ = ["GaitSearch", "evaluate", "optimize"]
+if TYPE_CHECKING:
+    from tgpso.control.protocol import Controller
+    from tgpso.ground.courses import Course
+    from tgpso.tasks.course import CourseResult, CourseSettings
+
+__all__ = ["GaitSearch", "course", "evaluate", "optimize"]
 
 GaitLike = GaitParams | Sequence[float]
 Ground = str | os.PathLike[str] | GroundModel
@@ -115,3 +121,32 @@ def optimize(ground: Ground = _UNSET, *, algorithm: str = "tgpso",
     gait = GaitParams(best["step_length_m"], best["step_height_m"], best["step_frequency_hz"])
     return GaitSearch(gait, float(best["reward"]), best, int(result["evaluations"]),
                       tuple(result["history"]), None if out is None else Path(out))
+
+
+def course(course: str | os.PathLike[str] | Course, controller: Controller | None = None, *,
+           strategy: str | None = None, settings: CourseSettings | None = None,
+           seed: int = 0) -> CourseResult:
+    """Walk a course (an inline spec such as ``"rock:4,dry-sand:4"``, a course .toml file or a
+    ``Course``) with ``controller`` (any ``tgpso.control.Controller``; default: the adaptive
+    controller with the built-in gait table and thresholds of the course's ground family,
+    ``tgpso course``'s default) and score it from the controller's decision log.
+    ``strategy`` names it in the result (default: ``adaptive``, or the controller's class
+    name); ``seed`` goes to its ``reset``.  ``tgpso.tasks.course_records.course_record(r)``
+    is the result as ``tgpso course --json`` prints it."""
+    from tgpso.control.adaptive import AdaptiveController, AdaptiveSettings
+    from tgpso.control.thresholds import robot_thresholds
+    from tgpso.ground.courses import Course, parse_course
+    from tgpso.tasks.course import CourseSettings, course_simulator, walk_controller
+    from tgpso.tasks.course_strategies import default_table, has_soil
+
+    walked = course if isinstance(course, Course) else parse_course(os.fspath(course))
+    if controller is None:
+        controller = AdaptiveController(default_table(walked),
+                                        AdaptiveSettings(robot_thresholds(has_soil(walked))))
+        strategy = strategy or "adaptive"
+    name = strategy or type(controller).__name__
+    s = settings or CourseSettings()
+    with course_simulator(walked, s) as sim:
+        if sim.settle_failure:
+            raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
+        return walk_controller(sim, walked, controller, s, name, seed=seed)

@@ -9,6 +9,9 @@ import pytest
 
 from tgpso.cli import main
 
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "controllers" / "slow_on_soft.py"
+
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     code = main(list(argv))
@@ -45,6 +48,20 @@ def test_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     (["--course", "rock:0"], "positive length"),
     (["--course", "rock:-1"], "positive length"),
     (["--course", "rock:1", "--strategy", "fast"], "--strategy"),
+    (["--course", "rock:1", "--strategy", "no_such_pkg_q.ctl:Mine"], "no module no_such_pkg_q"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:Missing"], "has no Missing"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:FIRM_GAIT"],
+     "FIRM_GAIT is not a class or a callable"),
+    (["--course", "rock:1", "--strategy", "tgpso.control.gait_table:GaitTable"],
+     "GaitTable() failed"),
+    (["--course", "rock:1", "--strategy", "collections:OrderedDict"],
+     "it has no reset(), decide(), log"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--sensing", "oracle"],
+     "--sensing sets the built-in"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--confirm", "2"],
+     "only to the --compare rivals"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--plot", "x.png"],
+     "--plot draws the sensed sinkage"),
     (["--course", "rock:1", "--strategy", "fixed", "--gaits", "x"], "--gaits needs"),
     (["--course", "rock:1", "--gaits", "/nonexistent"], "not a folder"),
     (["--course", "rock:1", "--confirm", "0"], "--confirm"),
@@ -97,3 +114,39 @@ def test_video_calls_the_render_module_with_frames_and_captions(
     assert call["path"] == str(out) and call["fps"] == 30 and n > 30
     assert call["seconds"] == pytest.approx(n / 30) and call["dt_s"] == 0.001
     assert call["qpos"].shape[0] >= n * 33 and "detected" in call["captions"][-1]
+
+
+def test_a_user_controller_walks_and_is_scored(capsys: pytest.CaptureFixture[str]) -> None:
+    spec = f"{EXAMPLE}:SlowOnSoft"
+    code, out, err = run(capsys, "course", "--course", "rock:0.6,dry-sand:0.8", "--strategy",
+                         spec, "--json", "--max-time-s", "12")
+    assert code == 0, err
+    rec = json.loads(out)
+    assert rec["strategy"] == spec and rec["controller"] == "slow_on_soft:SlowOnSoft"
+    assert "sensing" not in rec and "gait_table" not in rec
+    assert rec["finished"] and not rec["fell"]
+    soil = [c for c in rec["cycles"] if c["terrain_class"] == "sand"]
+    # it sensed the soft ground and walked its slow, high gait there, as its log says
+    assert soil and soil[-1]["detected"] == "sand" and soil[-1]["step_height_m"] == 0.1
+    assert rec["cycles"][0]["detected"] == "rock" and rec["cycles"][0]["step_height_m"] == 0.012
+    assert rec["landings"] and rec["segments"][1]["estimated_sinkage_m"] > 0.005
+
+
+def test_a_user_controller_reading_truth_is_one_line(capsys: pytest.CaptureFixture[str],
+                                                     tmp_path: Path) -> None:
+    (tmp_path / "peek.py").write_text(
+        "from tgpso.control import Decision\n"
+        "from tgpso.gait.params import FIXED_GAIT\n\n\n"
+        "class Peek:\n"
+        "    def __init__(self):\n        self.log = []\n\n"
+        "    def reset(self, context):\n        self.log = []\n\n"
+        "    def decide(self, sensed, time_s):\n"
+        "        if sensed.latest is not None:\n"
+        "            sensed.latest.ground_height_m\n"
+        "        self.log.append(Decision(time_s, None, float('nan'), FIXED_GAIT))\n"
+        "        return FIXED_GAIT\n")
+    code, out, err = run(capsys, "course", "--course", "rock:0.5", "--strategy",
+                         f"{tmp_path / 'peek.py'}:Peek", "--max-time-s", "3")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "controller peek:Peek: decide() at t = 1.0" in err
+    assert "ground_height_m is privileged" in err

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -97,3 +98,17 @@ def test_the_oracle_is_labelled_and_classifies_the_truth(sim: Simulator,
                     AdaptiveSettings(robot_thresholds(True), sensing="oracle"), SETTINGS, "x")
     assert course_record(r)["sensing"] == "oracle"
     assert [s.detected for s in r.segments] == ["rock", "sand"]
+
+
+def test_the_api_walks_a_controller_instance() -> None:
+    import tgpso
+    from tgpso.control.plugin import load_controller
+
+    example = Path(__file__).resolve().parents[2] / "examples/controllers/slow_on_soft.py"
+    mine = load_controller(f"{example}:SlowOnSoft")
+    r = tgpso.course("rock:0.5,dry-sand:0.5", mine, settings=CourseSettings(max_time_s=8.0))
+    assert r.strategy == "SlowOnSoft" and r.finished
+    assert len(r.decisions) == len(mine.log) == len(r.cycles)  # scored from its own log
+    assert r.cycles[-1].detected == "sand" and r.cycles[-1].step_height_m == 0.1
+    default = tgpso.course("rock:0.5", settings=CourseSettings(max_time_s=3.0))
+    assert default.strategy == "adaptive" and "gait_table" in default.description

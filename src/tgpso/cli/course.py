@@ -252,11 +252,12 @@ def format_summary(record: dict[str, Any]) -> str:
             f"{_fmt(s['estimated_sinkage_m'] * 1e3, '.4f'):>10}"
             f"{_fmt(s['estimator_error_m'] * 1e3, '+.4f'):>9}")
     if "comparison" in record:
-        lines.append(f"  {'strategy':<14}{'finished':>9}{'fell':>6}{'time s':>8}{'dist m':>8}"
+        ws = max([14, *(len(r["strategy"]) + 2 for r in record["comparison"])])
+        lines.append(f"  {'strategy':<{ws}}{'finished':>9}{'fell':>6}{'time s':>8}{'dist m':>8}"
                      f"{'COT':>8}{'reward':>8}{'accuracy':>9}")
         for r in record["comparison"]:
             lines.append(
-                f"  {r['strategy']:<14}{r['finished']!s:>9}{r['fell']!s:>6}"
+                f"  {r['strategy']:<{ws}}{r['finished']!s:>9}{r['fell']!s:>6}"
                 f"{_fmt(r['time_s'], '.1f'):>8}{_fmt(r['distance_m'], '.2f'):>8}"
                 f"{_fmt(r['cot'], '.3f'):>8}{_fmt(r['mean_reward'], '.3f'):>8}"
                 f"{_fmt(r['classification_accuracy'], '.1%'):>9}")
