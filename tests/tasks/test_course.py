@@ -112,3 +112,18 @@ def test_the_api_walks_a_controller_instance() -> None:
     assert r.cycles[-1].detected == "sand" and r.cycles[-1].step_height_m == 0.1
     default = tgpso.course("rock:0.5", settings=CourseSettings(max_time_s=3.0))
     assert default.strategy == "adaptive" and "gait_table" in default.description
+
+
+def test_the_usage_snippet_for_a_controller_runs() -> None:
+    import re
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[2]
+    usage = (root / "docs" / "USAGE.md").read_text()
+    section = usage.split("## Writing a controller", 1)[1].split("\n## ", 1)[0]
+    (code,) = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    done = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True,
+                          text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.startswith("True ") and "'sand'" in done.stdout
