@@ -123,7 +123,7 @@ def test_a_user_controller_walks_and_is_scored(capsys: pytest.CaptureFixture[str
     assert code == 0, err
     rec = json.loads(out)
     assert rec["strategy"] == spec and rec["controller"] == "slow_on_soft:SlowOnSoft"
-    assert "sensing" not in rec and "gait_table" not in rec
+    assert "sensing" not in rec and "gait_table" not in rec and rec["seed"] == 0
     assert rec["finished"] and not rec["fell"]
     soil = [c for c in rec["cycles"] if c["terrain_class"] == "sand"]
     # it sensed the soft ground and walked its slow, high gait there, as its log says

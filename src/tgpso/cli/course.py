@@ -184,6 +184,8 @@ def run(args: argparse.Namespace) -> int:
                   if args.compare else [])
         model = sim.scene.model
     record = course_record(result)
+    if strategy not in ("adaptive", "fixed"):  # a user's controller may draw from its seed
+        record["seed"] = args.seed
     if args.compare:
         record["comparison"] = comparison_rows(result, rivals)
     if args.plot:

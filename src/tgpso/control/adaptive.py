@@ -44,7 +44,7 @@ __all__ = ["AdaptiveController", "AdaptiveSettings", "Debouncer", "Landing", "Se
 class AdaptiveController:
     """Walks the gait table's gait for the sensed class (a ``control.Controller``)."""
 
-    def __init__(self, table: GaitTable, settings: AdaptiveSettings,
+    def __init__(self, table: GaitTable, settings: AdaptiveSettings, *,
                  initial_gait: GaitParams | None = None) -> None:
         self.table, self.settings = table, settings
         self.initial_gait = initial_gait or table.gait_for(TerrainClass.ROCK)

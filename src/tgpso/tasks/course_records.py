@@ -44,7 +44,7 @@ def _row(obj: object, columns: tuple[str, ...]) -> dict[str, Any]:
 
 
 _OWN_KEYS = frozenset({*COURSE_HEADLINE, "course", "segments", "cycles", "landings",
-                       "comparison", "versions"})
+                       "comparison", "versions", "seed"})
 """Keys of the record that are the task's: a controller's description may not take them."""
 
 
