@@ -69,11 +69,6 @@ class AdaptiveController:
         """The reward weights of the class accepted (None before the first)."""
         return None if self.detected is None else weights_for(self.detected)
 
-    @property
-    def landings(self) -> list[Landing]:
-        """Every landing sensed since ``reset``."""
-        return [] if self._walk is None else self._walk[1].landings
-
     def decide(self, sensed: SensedSoFar, time_s: float) -> np.ndarray:
         if self._walk is None:
             raise ValueError("adaptive controller: call reset(context) before decide()")

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
-from tgpso.control.protocol import Controller, missing_members
+from tgpso.control.protocol import Controller, error_line, missing_members
 
 __all__ = ["is_controller_spec", "load_controller"]
 
@@ -24,11 +24,6 @@ def is_controller_spec(text: str) -> bool:
     """Whether ``text`` reads as ``module:Name`` (a Windows drive letter is not a module)."""
     module, sep, name = text.rpartition(":")
     return bool(sep and module and name and len(module) > 1)
-
-
-def _line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    return f"{type(exc).__name__}: {text.splitlines()[0]}" if text else type(exc).__name__
 
 
 def _module(module: str, spec: str) -> ModuleType:
@@ -58,7 +53,7 @@ def _module(module: str, spec: str) -> ModuleType:
     except ModuleNotFoundError as exc:
         raise ValueError(f"--strategy {spec}: no module {exc.name or module}") from None
     except Exception as exc:
-        raise ValueError(f"--strategy {spec}: importing {module} failed: {_line(exc)}"
+        raise ValueError(f"--strategy {spec}: importing {module} failed: {error_line(exc)}"
                          ) from None
 
 
@@ -76,7 +71,7 @@ def load_controller(spec: str) -> Controller:
         controller = found()
     except Exception as exc:
         raise ValueError(f"--strategy {spec}: {name}() failed (it is called with no "
-                         f"arguments): {_line(exc)}") from None
+                         f"arguments): {error_line(exc)}") from None
     missing = missing_members(controller)
     if missing:
         raise ValueError(f"--strategy {spec}: {name} does not implement tgpso.control."

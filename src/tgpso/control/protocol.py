@@ -32,7 +32,8 @@ from tgpso.sim.sensed import SensedSoFar
 from tgpso.terrain.classify import TerrainClass
 
 __all__ = ["Action", "ControlContext", "Controller", "Decision", "Landing",
-           "controller_name", "description", "missing_members"]
+           "controller_name", "description", "error_line",
+           "missing_members"]
 
 Action = GaitParams | np.ndarray | None
 """What ``decide`` returns: a gait for the next cycle, joint targets, or None (stop)."""
@@ -129,12 +130,22 @@ def controller_name(controller: object) -> str:
     return f"{cls.__module__}:{cls.__qualname__}"
 
 
+def error_line(exc: BaseException) -> str:
+    """``Type: first line of the message`` of an exception."""
+    text = str(exc).strip()
+    return f"{type(exc).__name__}: {text.splitlines()[0]}" if text else type(exc).__name__
+
+
 def description(controller: object) -> Mapping[str, Any]:
     """The controller's ``describe()`` (its JSON-ready settings), or its class name."""
     describe = getattr(controller, "describe", None)
     if describe is None:
         return {"controller": controller_name(controller)}
-    found = describe()
+    try:
+        found = describe()
+    except Exception as exc:
+        raise ValueError(f"controller {controller_name(controller)}: describe() failed: "
+                         f"{error_line(exc)}") from exc
     if not isinstance(found, Mapping):
         raise ValueError(f"{controller_name(controller)}.describe() must return a mapping, "
                          f"got {type(found).__name__}")

@@ -17,7 +17,13 @@ from typing import TypeVar
 import numpy as np
 
 from tgpso.control.driver import GaitDriver
-from tgpso.control.protocol import ControlContext, Controller, Decision, controller_name
+from tgpso.control.protocol import (
+    ControlContext,
+    Controller,
+    Decision,
+    controller_name,
+    error_line,
+)
 from tgpso.gait.params import GaitParams
 from tgpso.sim.closed_loop import privileged_channels
 from tgpso.sim.sensed import SensedSoFar
@@ -61,9 +67,8 @@ class Stepping:
         except ControllerError:
             raise
         except Exception as exc:  # a user's controller: its error, named, in one line
-            message = str(exc).splitlines()[0] if str(exc) else ""
             raise ControllerError(f"controller {self.name}: {what} at t = {time_s:.3f} s "
-                                  f"failed: {type(exc).__name__}: {message}") from exc
+                                  f"failed: {error_line(exc)}") from exc
 
     def next_targets(self, so_far: SensedSoFar, time_s: float) -> np.ndarray | None:
         logged = len(self.controller.log)

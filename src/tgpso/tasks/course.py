@@ -198,7 +198,6 @@ def walk_controller(sim: Simulator, course: Course, controller: Controller,
     ``sim`` (from ``course_simulator``) with it and score the walk from its decision log."""
     import time
 
-    about = description(controller)
     stepping = Stepping(controller, ControlContext(sim.dt_s, robot, seed))
     finish_x_m = course.stop_x_m
     start = time.perf_counter()
@@ -206,6 +205,7 @@ def walk_controller(sim: Simulator, course: Course, controller: Controller,
     trace = run_closed_loop(sim, stepping, max_steps,
                             stop=lambda latest: bool(latest.com_pos_m[-1, 0] >= finish_x_m))
     wall_s = time.perf_counter() - start
+    about = description(controller)  # after the walk: a controller may set it up in reset
     s = trace.signals
     if s is None:
         raise ValueError(f"course: the walk produced no signals ({trace.failure})")

@@ -133,6 +133,15 @@ def test_breaking_the_protocol_is_one_clear_error(sim: Simulator, course: Course
         _walk(sim, course, Wrong())
 
 
+def test_a_description_that_fails_is_one_line(sim: Simulator, course: Course) -> None:
+    class Vague(Fixed):
+        def describe(self) -> dict:
+            raise KeyError("speed")
+
+    with pytest.raises(ValueError, match=r"Vague: describe\(\) failed: KeyError: 'speed'$"):
+        _walk(sim, course, Vague())
+
+
 def test_a_decision_names_a_class_or_none() -> None:
     assert Decision(0.0, "clay", 0.01, FIXED_GAIT).detected == "clay"
     with pytest.raises(ValueError, match="rock, sand, clay or None"):
