@@ -33,7 +33,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--seed", type=int, default=None, metavar="S",
                    help="picks the direction and seeds the roughness and obstacles")
     g.add_argument("--soil", default=None, metavar="PRESET",
-                   help="the ground preset (default rock); the flat family only for now")
+                   help="the ground preset under the surface (default rock; a soil such as "
+                        "dry-sand too)")
     g.add_argument("--out", type=Path, default=None, metavar="F.toml",
                    help="the terrain file to write")
     p.set_defaults(handler=run)

@@ -17,6 +17,12 @@ A ground model is a frozen dataclass of its parameters that knows
 
 A new model is one module with such a dataclass, registered in ``tgpso.ground.files`` under
 its ``model`` key; the shared contract test (tests/ground/test_contract.py) then covers it.
+
+A *force ground* (``ForceGround``: ``uses_rigid_contact`` off) applies its own forces inside
+MuJoCo's step: the soil engine (``tgpso.sim.soil_engine``) looks its force law up by the
+ground's ``model`` key (``soil_engine.FORCE_LAWS``), never by its class, reads the law's
+parameter row from ``force_params()``, and gives the law the surface under each pad (its
+height and normal, from the patch's ``surface``).
 """
 
 from __future__ import annotations
@@ -29,7 +35,8 @@ import numpy as np
 from tgpso.ground.surface import Surface
 from tgpso.terrain.classify import TerrainClass
 
-__all__ = ["MODEL_KEY_DEFAULT", "STANDARD_GRAVITY_MPS2", "GroundModel", "check_gravity",
+__all__ = ["MODEL_KEY_DEFAULT", "STANDARD_GRAVITY_MPS2", "ForceGround", "GroundModel",
+           "check_gravity",
            "check_surface", "check_terrain_class", "gravity_record", "surface_note",
            "surface_record"]
 
@@ -93,6 +100,18 @@ class GroundModel(Protocol):
                      ) -> np.ndarray:
         """(T, 6) normal foot forces (N) from this model's (T, k) sensor values and the
         scene's (T, w) soil state."""
+        ...
+
+
+@runtime_checkable
+class ForceGround(GroundModel, Protocol):
+    """A ground that applies its own foot forces inside MuJoCo's step (``uses_rigid_contact``
+    False) and keeps ``state_per_foot`` floats of state per pad and rollout.  The soil engine
+    runs the force law registered under its ``model`` key (``tgpso.sim.soil_engine``: the
+    Bekker-Wong soil's is ``tgpso.ground.soil_law.soil_step_on``) with this row."""
+
+    def force_params(self) -> np.ndarray:
+        """The (k,) parameter row its force law reads (float64)."""
         ...
 
 

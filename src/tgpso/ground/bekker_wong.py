@@ -29,6 +29,8 @@ from tgpso.ground.base import (
     check_surface,
     check_terrain_class,
     gravity_record,
+    surface_note,
+    surface_record,
 )
 from tgpso.ground.soil_state import STATE_NAMES, STATE_WIDTH
 from tgpso.ground.surface import FLAT, Surface
@@ -83,7 +85,8 @@ class BekkerWong:
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
     """Gravity the soil lies in (m/s^2): its weight in bulldozing, and the scene's gravity."""
     surface: Surface = FLAT
-    """The soil engine assumes a level surface at z = 0: only a flat one is accepted."""
+    """The shape of the soil's undisturbed surface: the soil engine presses each pad along the
+    surface's normal under it and measures its depth from it (flat: z = 0)."""
 
     def __post_init__(self) -> None:
         where = f"terrain {self.name}"
@@ -92,9 +95,6 @@ class BekkerWong:
         if not isinstance(self.note, str):
             raise ValueError(f"{where}: note must be a string")
         check_surface(self.surface, self.name)
-        if not self.surface.is_flat:
-            raise ValueError(f"{where}: soil on a non-flat surface ({self.surface.describe()}) "
-                             "is not supported yet: give a bekker-wong ground a flat surface")
         check_terrain_class(self.terrain_class, self.name)
         check_gravity(self.gravity_mps2, self.name)
         for key in ("n", "kc", "kphi", "cohesion_pa", "friction_angle_deg", "shear_modulus_m",
@@ -148,6 +148,10 @@ class BekkerWong:
                          self.shear_modulus_m, self.density_kg_per_m3, self.unloading_pa_per_m,
                          math.tan(math.pi / 4 + phi / 2) ** 2, self.gravity_mps2])
 
+    def force_params(self) -> np.ndarray:
+        """The force ground's row (``ground.base.ForceGround``): ``params``."""
+        return self.params()
+
     # ---- the GroundModel interface -------------------------------------------------------
     def as_dict(self) -> dict[str, object]:
         record: dict[str, object] = {
@@ -158,14 +162,14 @@ class BekkerWong:
                 "density_kg_per_m3": self.density_kg_per_m3,
                 "unloading_pa_per_m": self.unloading_pa_per_m,
                 "note": self.note}
-        return record | gravity_record(self.gravity_mps2)
+        return record | gravity_record(self.gravity_mps2) | surface_record(self.surface)
 
     def describe(self) -> str:
         g = "" if self.gravity_mps2 == STANDARD_GRAVITY_MPS2 else (
             f", g = {self.gravity_mps2:g} m/s^2")
         return (f"bekker-wong n = {self.n:g}, kc = {self.kc:g} N/m^(n+1), kphi = {self.kphi:g} "
                 f"N/m^(n+2), c = {self.cohesion_pa:g} Pa, phi = {self.friction_angle_deg:g} deg, "
-                f"K = {self.shear_modulus_m:g} m{g}")
+                f"K = {self.shear_modulus_m:g} m{g}{surface_note(self.surface)}")
 
     def contact_pair_xml(self, pair_name: str, foot_geom: str, floor_geom: str,
                          inverse_mass_per_kg: float, settings: object) -> str:

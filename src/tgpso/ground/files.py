@@ -7,8 +7,8 @@ written before the key existed keeps working) and gives that model's keys (bekke
 ``density`` (kg/m^3); optional ``class`` (rock, sand or clay: the paper's class it stands for)
 and ``note``.  Both models take an optional ``gravity_mps2`` (m/s^2, default 9.81): the
 gravity the ground lies in (a lunar soil at 1.62).  An optional ``[surface]`` table shapes
-the ground (slope, roughness, steps, obstacles: ``tgpso.ground.surface``; rigid grounds only
-for now).  See ``src/tgpso/data/example_terrain.toml``.
+the ground (slope, roughness, steps, obstacles: ``tgpso.ground.surface``; on either model).
+See ``src/tgpso/data/example_terrain.toml``.
 Every problem is one ValueError line naming the file, the problem and the expected keys.
 """
 

@@ -11,8 +11,8 @@ and seeds the roughness and the obstacles; ``tgpso terrains --generate``):
 - ``mixed``: a slope of 15 d degrees, roughness of rms 0.03 d m over 0.4 m and blocks up to
   0.08 d m high at d per square metre.
 
-The ground is the rock preset, or ``soil`` (a preset name) on the flat family only: soil on a
-non-flat surface is not supported yet.  The same arguments give the same bytes.
+The ground is the rock preset, or ``soil`` (a preset name: a deformable soil or another Table 1
+ground) under any family's surface.  The same arguments give the same bytes.
 """
 
 from __future__ import annotations
@@ -101,11 +101,8 @@ def _ground_rows(ground: GroundModel, name: str) -> list[str]:
 
 def terrain_toml(family: str, difficulty: float, seed: int, soil: str | None = None) -> str:
     """The terrain file of ``family`` at ``difficulty`` for ``seed`` on the rock preset or on
-    the preset ``soil`` (flat family only); one-line ValueErrors."""
+    the preset ``soil``; one-line ValueErrors."""
     surface = family_surface(family, difficulty, seed)
-    if soil is not None and family != "flat":
-        raise ValueError(f"--soil {soil} with family {family}: soil surfaces are not supported "
-                         "yet (soil needs the flat family)")
     if soil is not None and soil not in TERRAIN_PRESETS:
         raise ValueError(f"unknown soil preset {soil!r}; presets: {', '.join(TERRAIN_PRESETS)}")
     ground = TERRAIN_PRESETS[soil] if soil is not None else DEFAULT_TERRAIN

@@ -83,7 +83,9 @@ __all__ = [
     "STATE_WIDTH",
     "footprint_overlap",
     "shear_strength_pa",
+    "soil_force_on",
     "soil_step",
+    "soil_step_on",
 ]
 
 
@@ -114,14 +116,118 @@ def _pressure(prm: np.ndarray, radius_m: float, z: float) -> float:
 
 
 @njit(cache=True)
+def _length(a: float, b: float, gx: float, gy: float, level: bool) -> float:
+    """Length on the surface of the step (a, b) in its (x, y) coordinates, where its gradient is
+    (gx, gy): |(a, b, a gx + b gy)| (math.hypot on level ground)."""
+    if level:
+        return math.hypot(a, b)
+    c = a * gx + b * gy
+    return math.sqrt(a * a + b * b + c * c)
+
+
+@njit(cache=True)
+def _dot(a: float, b: float, c: float, d: float, gx: float, gy: float, level: bool) -> float:
+    """Dot product on the surface of the steps (a, b) and (c, d) (see ``_length``)."""
+    if level:
+        return a * c + b * d
+    return a * c + b * d + (a * gx + b * gy) * (c * gx + d * gy)
+
+
+@njit(cache=True)
+def _forces(prm: np.ndarray, radius_m: float, depth_m: float, inside: float, p_in: float,
+            fresh: float, jx: float, jy: float, gx: float, gy: float, level: bool,
+            force: np.ndarray) -> tuple[float, float, float]:
+    """The soil's force on a pad at depth_m (> 0) with the share ``inside`` of it over its
+    print (pressure p_in there, fresh soil's elsewhere) and shear travel (jx, jy): written to
+    ``force`` (world), returned as (normal, shear, bulldozing) magnitudes."""
+    area = math.pi * radius_m * radius_m
+    fn = area * (inside * p_in + (1.0 - inside) * fresh)
+    j = _length(jx, jy, gx, gy, level)
+    jz = jx * gx + jy * gy  # the travel's rise along the surface
+    fx = fy = fz = shear = bulldoze = 0.0
+    if j > 0.0:
+        c, tan_phi = prm[3], prm[4]
+        strength = (inside * shear_strength_pa(c, tan_phi, p_in)
+                    + (1.0 - inside) * shear_strength_pa(c, tan_phi, fresh))
+        shear = area * strength * (1.0 - math.exp(-j / prm[5]))
+        fx, fy = -shear * jx / j, -shear * jy / j
+        if not level:
+            fz = -shear * jz / j
+    if j > 0.0:  # the wedge's passive resistance, mobilised by the same travel as the shear
+        gamma = prm[6] * prm[9]
+        per_width = 0.5 * gamma * depth_m * depth_m * prm[8] + 2.0 * prm[3] * depth_m * math.sqrt(
+            prm[8])
+        bearing = min(1.0, fn / (area * fresh))  # the wedge acts as far as the pad presses
+        bulldoze = 2.0 * radius_m * per_width * (1.0 - math.exp(-j / prm[5])) * bearing
+        fx -= bulldoze * jx / j
+        fy -= bulldoze * jy / j
+        if not level:
+            fz -= bulldoze * jz / j
+    if level:
+        force[0], force[1], force[2] = fx, fy, fn
+    else:  # the pressure-sinkage force along the normal
+        nz = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
+        force[0], force[1], force[2] = fx - fn * gx * nz, fy - fn * gy * nz, fz + fn * nz
+    return fn, shear, bulldoze
+
+
+@njit(cache=True)
+def _print_pressure(prm: np.ndarray, radius_m: float, depth_m: float, print_depth: float
+                    ) -> float:
+    """Pressure over the print of depth D at depth z < D: its elastic unloading-reloading line."""
+    return max(0.0, _pressure(prm, radius_m, print_depth) - prm[7] * (print_depth - depth_m))
+
+
+@njit(cache=True)
+def soil_force_on(prm: np.ndarray, radius_m: float, x: float, y: float, gx: float, gy: float,
+                  depth_m: float, state: np.ndarray, force: np.ndarray) -> None:
+    """The force ``soil_step_on`` would apply at this pose, from ``state`` as it is and
+    without changing it (not even its last forces): a second evaluation at a simulated time
+    the state was already advanced at (an ``mj_forward`` between steps).  The print is met as
+    it lies (past its depth, fresh soil), the shear travel is the state's."""
+    level = gx == 0.0 and gy == 0.0
+    force[0] = force[1] = force[2] = 0.0
+    if depth_m <= 0.0:
+        return
+    inside = footprint_overlap(_length(x - state[FP_X], y - state[FP_Y], gx, gy, level),
+                               radius_m)
+    fresh = _pressure(prm, radius_m, depth_m)
+    print_depth = state[FP_DEPTH]
+    p_in = fresh
+    if not (depth_m >= print_depth or inside == 0.0):
+        p_in = _print_pressure(prm, radius_m, depth_m, print_depth)
+    touching = state[CONTACT] != 0.0
+    _forces(prm, radius_m, depth_m, inside, p_in, fresh, state[J_X] if touching else 0.0,
+            state[J_Y] if touching else 0.0, gx, gy, level, force)
+
+
+@njit(cache=True)
 def soil_step(prm: np.ndarray, radius_m: float, x: float, y: float, depth_m: float,
               dt_s: float, state: np.ndarray, force: np.ndarray) -> None:
-    """Advance one pad's soil state by a step and write the soil's force on it.
+    """Advance one pad's soil state by a step and write the soil's force on it (level ground).
 
     prm: parameters (``PARAM_NAMES``); radius_m: pad radius b; (x, y): pad centre (m, world);
     depth_m: pad sole depth below the undisturbed surface (m, > 0 in the soil); state:
     ``STATE_WIDTH`` floats, zeros before the first call; force: out, (3,) world force (N).
     """
+    soil_step_on(prm, radius_m, x, y, 0.0, 0.0, depth_m, dt_s, state, force)
+
+
+@njit(cache=True)
+def soil_step_on(prm: np.ndarray, radius_m: float, x: float, y: float, gx: float, gy: float,
+                 depth_m: float, dt_s: float, state: np.ndarray, force: np.ndarray) -> None:
+    """``soil_step`` on a surface z = h(x, y) whose gradient under the pad is (gx, gy).
+
+    The surface's own coordinates are (x, y), the horizontal position of a point of it (the
+    surface is the graph of h): the pad centre (its sole's centre on the surface), the
+    footprints and the previous position are stored in them, and lengths in them (the
+    footprint's distance, the shear travel) are measured on the surface, with the gradient
+    under the pad.  depth_m is the sole's depth below the surface along its normal
+    n = (-gx, -gy, 1) / |.|; the pressure-sinkage force acts along n, shear and bulldozing
+    in the tangent plane against the travel.  (gx, gy) = (0, 0) is level ground: exactly the
+    floating-point operations of the level law.
+    """
+    level = gx == 0.0 and gy == 0.0
     if state[READY] == 0.0:
         state[READY], state[PREV_X], state[PREV_Y] = 1.0, x, y
     dx, dy = x - state[PREV_X], y - state[PREV_Y]
@@ -131,38 +237,22 @@ def soil_step(prm: np.ndarray, radius_m: float, x: float, y: float, depth_m: flo
     if depth_m <= 0.0:
         state[CONTACT] = state[FN] = state[FT] = state[FB] = state[J_X] = state[J_Y] = 0.0
         return
-    area = math.pi * radius_m * radius_m
-    inside = footprint_overlap(math.hypot(x - state[FP_X], y - state[FP_Y]), radius_m)
+    inside = footprint_overlap(_length(x - state[FP_X], y - state[FP_Y], gx, gy, level),
+                               radius_m)
     fresh = _pressure(prm, radius_m, depth_m)  # the crescent outside the print: fresh soil
     print_depth = state[FP_DEPTH]
     if depth_m >= print_depth or inside == 0.0:  # the whole pad yields: the print follows it
         p_in = fresh
         state[FP_X], state[FP_Y], state[FP_DEPTH] = x, y, depth_m
     else:  # the part over the print: its elastic unloading-reloading line
-        p_in = max(0.0, _pressure(prm, radius_m, print_depth) - prm[7] * (print_depth - depth_m))
+        p_in = _print_pressure(prm, radius_m, depth_m, print_depth)
     if state[CONTACT] == 0.0:  # touch-down: shear displacement counts from here
         state[CONTACT], state[J_X], state[J_Y] = 1.0, 0.0, 0.0
-    elif dx * state[J_X] + dy * state[J_Y] < 0.0:  # the slip reverses: a new shear history
-        state[J_X], state[J_Y] = dx, dy
+    elif _dot(dx, dy, state[J_X], state[J_Y], gx, gy, level) < 0.0:  # the slip reverses
+        state[J_X], state[J_Y] = dx, dy  # a new shear history
     else:
         state[J_X] += dx
         state[J_Y] += dy
-    fn = area * (inside * p_in + (1.0 - inside) * fresh)
-    j = math.hypot(state[J_X], state[J_Y])
-    fx = fy = shear = bulldoze = 0.0
-    if j > 0.0:
-        c, tan_phi = prm[3], prm[4]
-        strength = (inside * shear_strength_pa(c, tan_phi, p_in)
-                    + (1.0 - inside) * shear_strength_pa(c, tan_phi, fresh))
-        shear = area * strength * (1.0 - math.exp(-j / prm[5]))
-        fx, fy = -shear * state[J_X] / j, -shear * state[J_Y] / j
-    if j > 0.0:  # the wedge's passive resistance, mobilised by the same travel as the shear
-        gamma = prm[6] * prm[9]
-        per_width = 0.5 * gamma * depth_m * depth_m * prm[8] + 2.0 * prm[3] * depth_m * math.sqrt(
-            prm[8])
-        bearing = min(1.0, fn / (area * fresh))  # the wedge acts as far as the pad presses
-        bulldoze = 2.0 * radius_m * per_width * (1.0 - math.exp(-j / prm[5])) * bearing
-        fx -= bulldoze * state[J_X] / j
-        fy -= bulldoze * state[J_Y] / j
-    force[0], force[1], force[2] = fx, fy, fn
+    fn, shear, bulldoze = _forces(prm, radius_m, depth_m, inside, p_in, fresh, state[J_X],
+                                  state[J_Y], gx, gy, level, force)
     state[FN], state[FT], state[FB] = fn, shear, bulldoze

@@ -302,15 +302,9 @@ def stand_qpos_on(robot: RobotGeometry, layout: GroundLayout, model: mujoco.MjMo
 
 def check_surfaces(layout: GroundLayout, robot: RobotGeometry) -> None:
     """ValueError (one line) for a surface the robot's feet cannot resolve (roughness of a
-    wavelength below the foot's diameter) or soil off z = 0 (after a slope or steps: the
-    soil engine assumes its surface at z = 0)."""
+    wavelength below the foot's diameter).  Soil lies on any surface: the soil engine reads
+    each patch's plane and relief (``tgpso.ground.soil_surface``)."""
     foot_m = 2 * robot.leg.foot_radius_m
-    if not layout.is_flat:
-        for patch, shape in zip(layout.patches, layout.shapes(), strict=True):
-            if not patch.ground.uses_rigid_contact and shape.z_ref_m != 0.0:
-                raise ValueError(f"terrain {patch.ground.name}: soil must lie at z = 0, the "
-                                 f"patches around it put it at {shape.z_ref_m:.4g} m: soil "
-                                 "beside slopes or steps is not supported yet")
     for patch in layout.patches:
         s = patch.surface
         if s.roughness_rms_m > 0 and s.roughness_wavelength_m < foot_m:

@@ -1,7 +1,9 @@
 """A scene's MjData, with soil forces when the scene has deformable ground.
 
-Only MjData registered with the soil engine (``tgpso.sim.soil_engine``) get soil forces; the
-engine is compiled with numba, so a scene of rigid ground only never imports it.
+Only MjData registered with the soil engine (``tgpso.sim.soil_engine``) get soil forces (an
+unregistered MjData of a soil model it knows raises inside the step; ``check_soil_data`` checks
+before each rollout); the engine is compiled with numba, so a scene of rigid ground only never
+imports it.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import mujoco
 
 from tgpso.ground.patches import GroundLayout
 
-__all__ = ["SoilScene", "has_soil", "new_data"]
+__all__ = ["SoilScene", "check_soil_data", "has_soil", "new_data"]
 
 
 class SoilScene(Protocol):
@@ -43,3 +45,12 @@ def new_data(scene: SoilScene) -> mujoco.MjData:
 
         register_data(scene, data)
     return data
+
+
+def check_soil_data(scene: SoilScene, datas: list[mujoco.MjData]) -> None:
+    """Before a rollout of a soil scene: RuntimeError unless the soil engine's callback is the
+    one MuJoCo calls and every data is registered with it (nothing to check without soil)."""
+    if has_soil(scene):
+        from tgpso.sim.soil_engine import check_data
+
+        check_data(scene, datas)

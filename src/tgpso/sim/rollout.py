@@ -20,7 +20,7 @@ import numpy as np
 from mujoco import rollout
 
 from tgpso.model.scene import Scene
-from tgpso.sim.mjdata import new_data
+from tgpso.sim.mjdata import check_soil_data, new_data
 
 __all__ = [
     "STATE_SPEC",
@@ -63,6 +63,7 @@ def settled_state(scene: Scene, settle_s: float) -> np.ndarray:
     model = scene.model
     data = new_data(scene)
     mujoco.mj_resetDataKeyframe(model, data, 0)
+    check_soil_data(scene, [data])
     for _ in range(round(settle_s / model.opt.timestep)):
         mujoco.mj_step(model, data)
     bad = data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
@@ -157,6 +158,7 @@ class BatchRunner:
         pad = local.pad[:, :nstep] if self.scene.soil_state_width else None
         full = self._controls(control[None], pad)
         state, sensordata = local.state[:, :nstep], local.sensordata[:, :nstep]
+        check_soil_data(self.scene, [local.data])
         local.pool.rollout(model, [local.data], np.ascontiguousarray(initial_state[None]),
                            full, nstep=nstep, state=state, sensordata=sensordata)
         return RolloutOutput(state, sensordata)
@@ -176,6 +178,7 @@ class BatchRunner:
         )
         out = self._output(nroll, nstep)
         chunk = 1  # one rollout per task: a whole 6 s walk outweighs the scheduling
+        check_soil_data(self.scene, self._datas)
         self._pool.rollout(
             self.scene.model,
             self._datas,
