@@ -34,7 +34,7 @@ def test_difficulty_maps_to_the_documented_ranges() -> None:
     assert terrain_toml("rough", 0.5, 1) != terrain_toml("rough", 0.5, 2)
 
 
-def test_cli_writes_the_file_and_refuses_soil_on_a_surface(
+def test_cli_writes_the_file_with_soil_under_any_surface_and_refuses_bad_arguments(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "g.toml"
     assert main(["terrains", "--generate", "steps", "--difficulty", "0.3", "--seed", "2",
@@ -43,10 +43,15 @@ def test_cli_writes_the_file_and_refuses_soil_on_a_surface(
     assert main(["terrains", "--generate", "flat", "--difficulty", "0.3", "--seed", "2",
                  "--soil", "dry-sand", "--out", str(tmp_path / "s.toml")]) == 0
     assert load_terrain_toml(tmp_path / "s.toml").model == "bekker-wong"
+    assert main(["terrains", "--generate", "slope", "--difficulty", "0.4", "--seed", "1",
+                 "--soil", "dry-sand", "--out", str(tmp_path / "hill.toml")]) == 0
+    hill = load_terrain_toml(tmp_path / "hill.toml")
+    assert hill.model == "bekker-wong" and abs(hill.surface.slope_deg) == pytest.approx(10.0)
+    assert hill.name.endswith("-dry-sand")
     capsys.readouterr()
     for argv, words in (
-            (["--generate", "slope", "--difficulty", "0.5", "--seed", "1", "--soil", "dry-sand"],
-             "soil surfaces are not supported yet"),
+            (["--generate", "slope", "--difficulty", "0.5", "--seed", "1", "--soil", "mud"],
+             "unknown soil preset"),
             (["--generate", "cliff", "--difficulty", "0.5", "--seed", "1"], "unknown family"),
             (["--generate", "rough", "--difficulty", "1.5", "--seed", "1"], "in [0, 1]"),
             (["--generate", "rough", "--seed", "1"], "needs --difficulty"),

@@ -62,11 +62,14 @@ def test_terrain_file_and_course_patch_carry_a_surface(tmp_path: Path) -> None:
     assert "surface" in c.as_dict()["patches"][0]
 
 
-def test_soil_on_a_non_flat_surface_is_refused_in_one_line() -> None:
+def test_soil_takes_a_surface_and_records_it_only_when_not_flat() -> None:
     from tgpso.ground import SOIL_PRESETS
 
-    with pytest.raises(ValueError, match=r"soil on a non-flat surface .* not supported yet"):
-        replace(SOIL_PRESETS["dry-sand"], surface=Surface(slope_deg=5.0))
+    sand = SOIL_PRESETS["dry-sand"]
+    hill = replace(sand, surface=Surface(slope_deg=5.0))
+    assert hill.as_dict()["surface"] == Surface(slope_deg=5.0).as_dict()
+    assert "surface" not in sand.as_dict() and "slope 5 deg" in hill.describe()
+    assert "surface" not in sand.describe()
 
 
 def test_slope_heights_rise_along_x_and_patches_join() -> None:

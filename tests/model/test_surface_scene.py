@@ -78,11 +78,15 @@ def test_a_wavelength_below_the_foot_is_refused() -> None:
                                                   roughness_wavelength_m=0.04)))
 
 
-def test_soil_lifted_off_z_0_by_a_slope_before_it_is_refused() -> None:
+def test_soil_beside_slopes_and_steps_builds_without_contact_pairs() -> None:
     from tgpso.ground import SOIL_PRESETS
 
     hill = replace(ROCK, surface=Surface(slope_deg=10.0))
-    layout = GroundLayout.from_lengths([(ROCK, 1.0), (hill, 2.0),
-                                        (SOIL_PRESETS["dry-sand"], 2.0)])
-    with pytest.raises(ValueError, match="soil must lie at z = 0"):
-        build_scene(layout)
+    sand = SOIL_PRESETS["dry-sand"]
+    layout = GroundLayout.from_lengths([(ROCK, 1.0), (hill, 2.0), (sand, 2.0),
+                                        (replace(sand, surface=Surface(step_height_m=0.05)),
+                                         2.0)])
+    scene = build_scene(layout)
+    assert scene.layout.shapes()[2].z_ref_m == pytest.approx(2.0 * math.tan(math.radians(10)))
+    assert "patch2" in scene.xml and not any(
+        f"_patch{k}" in scene.xml.split("<contact>")[1] for k in (2, 3))

@@ -78,8 +78,8 @@ def surface_at(row: np.ndarray, heights: np.ndarray, x: float, y: float
     y1 = y0 + dy * (ny - 1)
     u = min(max((x - x0) / dx, 0.0), nx - 1.0)
     v = min(max((y - y0) / dy, 0.0), ny - 1.0)
-    i = min(int(math.floor(u)), nx - 2)
-    j = min(int(math.floor(v)), ny - 2)
+    i = min(int(u), nx - 2)  # u, v >= 0: truncation is the floor
+    j = min(int(v), ny - 2)
     fu, fv = u - i, v - j
     h00, h01 = heights[j * nx + i], heights[j * nx + i + 1]
     h10, h11 = heights[(j + 1) * nx + i], heights[(j + 1) * nx + i + 1]

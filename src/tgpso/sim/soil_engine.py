@@ -296,7 +296,8 @@ def _config(scene: SoilScene) -> np.ndarray:
     pads = [[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name), radius, sole]
             for name, radius, sole in scene.pads]
     shapes = layout.shapes() if not layout.is_flat else (None,) * len(layout.patches)
-    patches, heights = [], []
+    patches: list[list[float]] = []
+    heights: list[np.ndarray] = []
     tail = _HEAD + _PAD * len(pads) + _PATCH * len(layout.patches)
     for p, shape in zip(layout.patches, shapes, strict=True):
         law = force_law(p.ground)
