@@ -7,7 +7,9 @@ applies it to the foot body.  State per foot and rollout: the footprint, the she
 displacement, the contact flag and the last forces (``soil_law.STATE_NAMES``), kept in the
 MuJoCo state (activations of force-free state actuators) so that rollouts, closed-loop
 continuation and recording carry it.  Measurement: the foot force is the soil's normal force
-from that state; the true sinkage is the pad's depth below the undisturbed surface.
+from that state; the true sinkage is the pad's depth below the undisturbed surface, along its
+normal.  The surface may be any ``Surface`` (slope, roughness, steps, obstacles): the engine
+reads its height and normal under each pad.
 
 Parameters follow Wong, *Theory of Ground Vehicles* (4th ed., 2008), chapter 2: n; kc in
 N/m^(n+1); kphi in N/m^(n+2); cohesion c in Pa; friction angle phi in degrees; Janosi's shear

@@ -1,8 +1,20 @@
 """The Bekker-Wong foot-soil force law, per foot and step: pure, compiled with numba.
 
-One function, ``soil_step``, called every physics step for each foot (or bevameter plate)
+One function, ``soil_step_on``, called every physics step for each foot (or bevameter plate)
 over a deformable patch, by the MuJoCo callback (``tgpso.sim.soil_engine``) and directly by
-the tests.  Units SI; z is depth below the undisturbed surface (m), positive down.
+the tests; ``soil_step`` is it on level ground, ``soil_force_on`` the force alone, leaving the
+state as it is.  Units SI; z is depth below the undisturbed surface (m), positive down, along
+the surface's normal.
+
+On any surface (the surface z = h(x, y) with the gradient (gx, gy) under the pad; the engine
+measures the depth from the tangent plane there, ``tgpso.ground.soil_surface``): the law is
+the level law in the surface's own frame.  Positions (the pad, its print, the last step's) are
+the surface's (x, y) coordinates; lengths and dot products of steps in them are taken on the
+surface, |(dx, dy, gx dx + gy dy)|; the pressure-sinkage force acts along the normal
+n = (-gx, -gy, 1) / |.|, shear and bulldozing along the travel's direction in the tangent
+plane.  On a plane this is exactly the level law turned into the plane (tested); over relief it
+is that law in the tangent plane under the pad.  Level ground, (gx, gy) = (0, 0), runs the
+floating-point operations of the level law and nothing else.
 
 Normal (Bekker 1956; Wong, *Theory of Ground Vehicles*, 4th ed., 2008, ch. 2):
     fresh soil   p = (kc / b + kphi) z^n             (b = pad radius, as Wong for circles)
