@@ -68,3 +68,18 @@ def test_bad_toml_courses(tmp_path: Path) -> None:
         path.write_text(text)
         with pytest.raises(ValueError, match=message):
             parse_course(str(path))
+
+
+def test_a_soil_patch_takes_a_surface_and_its_plane_follows_the_patches_before(
+        tmp_path: Path) -> None:
+    path = tmp_path / "hill.toml"
+    path.write_text('[[patch]]\nterrain = "rock"\nlength_m = 2\n'
+                    '[patch.surface]\nslope_deg = 5.0\n'
+                    '[[patch]]\nterrain = "dry-sand"\nlength_m = 3\n'
+                    '[patch.surface]\nslope_deg = -8.0\ncross_slope_deg = 2.0\n')
+    c = parse_course(str(path))
+    sand = c.segments[1][0]
+    assert sand.model == "bekker-wong" and sand.surface.slope_deg == -8.0
+    assert c.as_dict()["patches"][1]["surface"]["cross_slope_deg"] == 2.0
+    shapes = c.layout().shapes()
+    assert shapes[1].z_ref_m == pytest.approx(shapes[0].end_height_m())
