@@ -60,8 +60,10 @@ def _p(value: object) -> str:
 
 
 def _ci(row: Row, key: str, fmt: str) -> str:
-    return (f"{_float(row[key]):{fmt}} [{_float(row[key + '_ci_low']):{fmt}}, "
-            f"{_float(row[key + '_ci_high']):{fmt}}]")
+    low, high = _float(row[key + "_ci_low"]), _float(row[key + "_ci_high"])
+    if math.isnan(low) or math.isnan(high):
+        return f"{_float(row[key]):{fmt}} [unavailable]"
+    return f"{_float(row[key]):{fmt}} [{low:{fmt}}, {high:{fmt}}]"
 
 
 def _float(value: object) -> float:

@@ -177,7 +177,11 @@ def cliffs_delta(x: Array, y: Array, axis: int = -1) -> Array:
 
 def bootstrap_ci(samples: Sequence[Array], statistic: Callable[..., Array], *, paired: bool,
                  rng: np.random.Generator, level: float = 0.95) -> tuple[float, float]:
-    """Percentile-bootstrap interval (samples resampled independently unless ``paired``)."""
+    """Percentile-bootstrap interval (samples resampled independently unless ``paired``);
+    (NaN, NaN), reported as unavailable, when a sample has fewer than 2 values (resampling one
+    value gives no interval)."""
+    if any(np.asarray(s).size < 2 for s in samples):
+        return math.nan, math.nan
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # degenerate (constant) resamples warn; the CI is exact
         result = scipy.stats.bootstrap(tuple(samples), statistic, n_resamples=BOOTSTRAP_RESAMPLES,

@@ -39,7 +39,9 @@ __all__ = [
     "MARGIN_SPEED_FRACTION",
     "STATS_COLUMNS",
     "Comparand",
+    "comparand",
     "family_of",
+    "holm_by_family",
     "practical_margin",
     "rows_by_family",
     "stats_rows",
@@ -118,19 +120,28 @@ class Comparand:
         nonzero = self.reference - (self.constant if self.kind == "constant" else self.values)
         return inf.min_p_sign(int(np.count_nonzero(nonzero)))
 
-    def effects(self) -> dict[str, float]:
-        """Difference of medians and dominance (Cliff's delta) with bootstrap intervals."""
+    def _effect_functions(self) -> tuple[list[np.ndarray], dict[str, Callable[..., np.ndarray]]]:
         samples: list[np.ndarray] = [self.reference, self.values]
-        paired = self.kind == "paired"
         med: Callable[..., np.ndarray] = _median_shift
         dom: Callable[..., np.ndarray] = inf.cliffs_delta
         if self.kind == "constant":
             samples = [self.reference]
             med, dom = partial(_above, self.constant), partial(_dominance, self.constant)
-        elif paired:
+        elif self.kind == "paired":
             med, dom = _paired_median, _paired_dominance
+        return samples, {"median_difference": med, "cliffs_delta": dom}
+
+    def point_effects(self) -> dict[str, float]:
+        """Difference of medians and Cliff's delta, without intervals."""
+        samples, functions = self._effect_functions()
+        return {name: float(fn(*samples)) for name, fn in functions.items()}
+
+    def effects(self) -> dict[str, float]:
+        """Difference of medians and dominance (Cliff's delta) with bootstrap intervals."""
+        samples, functions = self._effect_functions()
+        paired = self.kind == "paired"
         out: dict[str, float] = {}
-        for name, fn in (("median_difference", med), ("cliffs_delta", dom)):
+        for name, fn in functions.items():
             out[name] = float(fn(*samples))
             low, high = inf.bootstrap_ci(samples, fn, paired=paired,
                                          rng=inf.keyed_rng(self.terrain, self.other, name))
@@ -176,15 +187,21 @@ def _median_evals(runs: Sequence[Run], rel: float) -> float | None:
     return float(np.median([evals_to_within(run.best_so_far(), rel) for run in runs]))
 
 
+def comparand(terrain: str, other: str, reference_values: np.ndarray,
+              values: np.ndarray) -> Comparand:
+    """The comparison of the reference's values with ``other``'s, tested as its family is."""
+    kind = _KIND[family_of(other)]
+    if kind == "constant" and np.ptp(values) != 0:
+        kind = "independent"  # a "constant" baseline that varied: treat it as a sample
+    return Comparand(terrain, other, reference_values, values, kind)
+
+
 def _row(comparison: Comparison, terrain: str, reference: str, other: str,
          margin: float, rel: float) -> dict[str, object]:
     ref_runs, runs = comparison.group(terrain, reference), comparison.group(terrain, other)
     family = family_of(other)
-    kind = _KIND[family]
     values = best_rewards(runs)
-    if kind == "constant" and np.ptp(values) != 0:
-        kind = "independent"  # a "constant" baseline that varied: treat it as a sample
-    cmp = Comparand(terrain, other, best_rewards(ref_runs), values, kind)
+    cmp = comparand(terrain, other, best_rewards(ref_runs), values)
     test, tost = cmp.test(), cmp.tost(margin)
     return {
         "terrain": terrain, "reference": reference, "other": other, "family": family,
@@ -199,7 +216,9 @@ def _row(comparison: Comparison, terrain: str, reference: str, other: str,
     }
 
 
-def _adjust(rows: list[dict[str, object]], key: str, alpha: float) -> None:
+def holm_by_family(rows: list[dict[str, object]], key: str) -> None:
+    """Add ``<key>_holm`` to every row: Holm within each family (rows with a NaN p get NaN)
+    and ``family_size``."""
     for family in FAMILIES:
         members = [r for r in rows if r["family"] == family]
         for r in members:
@@ -223,8 +242,8 @@ def stats_rows(comparison: Comparison, reference: str = "tgpso", alpha: float = 
         margin = practical_margin(comparison.group(terrain, reference))
         rows += [_row(comparison, terrain, reference, other, margin, rel)
                  for other in comparison.algorithms if other != reference]
-    _adjust(rows, "p_value", alpha)
-    _adjust(rows, "tost_p", alpha)
+    holm_by_family(rows, "p_value")
+    holm_by_family(rows, "tost_p")
     for r in rows:
         r["p_holm"] = r.pop("p_value_holm")
         r["verdict"] = verdict(float(r["p_holm"]), float(r["tost_p_holm"]),  # type: ignore[arg-type]
