@@ -23,7 +23,7 @@ def test_report_regenerates_every_file(make_compare: Callable[..., Path], tmp_pa
     assert main(["report", str(root), "--out", str(tmp_path / "again")]) == 0
     assert "report:" in capsys.readouterr().out
     original, again = _files(root), _files(tmp_path / "again")
-    assert len(original) == len(REPORT_FILES) + 8
+    assert len(original) == len(REPORT_FILES) + 11  # 8 figures + 3 anytime (no landscape)
     assert again == original
 
 

@@ -26,11 +26,14 @@ def written(shared_compare: Path, tmp_path_factory: pytest.TempPathFactory) -> d
 
 def test_all_outputs_written(written: dict[str, Path]) -> None:
     expected = {"table3", "table2", "stats", "convergence", "reseeding", "report", "data",
-                "runs_data", "final_reward",
-                "exploration", *(f"{kind}_{t}" for kind in ("convergence", "indicator")
+                "runs_data", "final_reward", "fixed_budget", "budget_verdicts",
+                "exploration", *(f"{kind}_{t}" for kind in ("convergence", "indicator",
+                                                              "anytime")
                                  for t in ("rock", "sand", "clay"))}
-    assert set(written) == expected
+    assert set(written) - expected == {"ioh"} and written["ioh"].is_dir()
     for name, path in written.items():
+        if name == "ioh":
+            continue
         assert path.is_file() and path.stat().st_size > 0, name
         if path.suffix == ".png":
             assert path.read_bytes()[:8] == PNG_MAGIC
@@ -48,7 +51,7 @@ def test_report_mentions_terrains_tables_notes_and_figures(written: dict[str, Pa
     for heading in ("## Table 3", "## Table 2", "## Statistics", "## Convergence"):
         assert heading in report
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report)
-    assert len(links) == 8
+    assert len(links) == 11  # 8 + one anytime figure per terrain (no landscape: no ECDF)
     for link in links:
         assert (written["report"].parent / link).is_file()
     # 5 seeds against a constant: the sign test's 2/2^5 x 3 can never pass Holm

@@ -1,4 +1,7 @@
-"""Every committed docs/results/**/report.md still follows from its folder's data, byte for byte.
+"""Every committed docs/results/**/report.md still follows from its folder's data, byte for byte:
+the report, every table it always writes and each optional one the folder has (gap, anytime,
+sensitivity), the figures (byte for byte when drawn with this matplotlib), and the IOHprofiler
+data (ioh/).
 
 A folder without per-run data (data/) cannot be re-derived: the test is skipped with the reason,
 never passed silently.
@@ -11,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from tgpso.analysis import REPORT_FILES, has_dataset, write_report
+from tgpso.analysis import OPTIONAL_REPORT_FILES, REPORT_FILES, has_dataset, write_report
 
 RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results"
 FOLDERS = sorted(p.parent for p in RESULTS.rglob("report.md")
@@ -32,6 +35,16 @@ def test_committed_report_follows_from_its_data(folder: Path, tmp_path: Path) ->
         pytest.skip(f"{folder} holds no per-run data (data/)")
     write_report(folder, tmp_path)
     for name in REPORT_FILES:
+        assert (tmp_path / name).read_bytes() == (folder / name).read_bytes(), name
+    for name in OPTIONAL_REPORT_FILES:
+        assert (tmp_path / name).is_file() == (folder / name).is_file(), name
+        if (folder / name).is_file():
+            assert (tmp_path / name).read_bytes() == (folder / name).read_bytes(), name
+    ioh = sorted(p.relative_to(folder) for p in (folder / "ioh").rglob("*") if p.is_file())
+    assert ioh, "no ioh/ data"
+    assert ioh == sorted(p.relative_to(tmp_path) for p in (tmp_path / "ioh").rglob("*")
+                         if p.is_file())
+    for name in ioh:
         assert (tmp_path / name).read_bytes() == (folder / name).read_bytes(), name
     for png in sorted((folder / "figures").glob("*.png")):
         committed = png.read_bytes()

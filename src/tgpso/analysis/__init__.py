@@ -4,8 +4,10 @@ Reads results folders from disk (never live objects).  A results folder keeps co
 data (``data/``, see ``dataset``) and the report is a function of that folder alone.
 
 - the readers and the paper's values: ``load``, ``dataset``, ``landscape_load``,
-  ``sensitivity_band``, ``paper`` (import no subpackage);
-- ``statistics/``: tables, tests, convergence, re-seeding, gaps (no prose, no figures);
+  ``sensitivity_band``, ``paper``, and the IOHprofiler export ``ioh_export`` (import no
+  subpackage);
+- ``statistics/``: tables, tests, convergence, re-seeding, gaps, anytime performance (no
+  prose, no figures);
 - ``figures/``: PNG files (matplotlib, imported only to draw; never the report);
 - ``report/``: the report's prose and the writer of a folder's report (the top).
 
@@ -17,8 +19,14 @@ Usage::
 """
 
 from tgpso.analysis.dataset import export_dataset, has_dataset, load_dataset
+from tgpso.analysis.ioh_export import write_ioh_data
 from tgpso.analysis.load import Comparison, Run, load_comparison, load_run
-from tgpso.analysis.report.writer import REPORT_FILES, write_comparison, write_report
+from tgpso.analysis.report.writer import (
+    OPTIONAL_REPORT_FILES,
+    REPORT_FILES,
+    write_comparison,
+    write_report,
+)
 from tgpso.analysis.statistics.convergence import (
     CONVERGENCE_COLUMNS,
     convergence_rows,
@@ -46,6 +54,7 @@ from tgpso.analysis.statistics.tables import (
 
 __all__ = [
     "CONVERGENCE_COLUMNS",
+    "OPTIONAL_REPORT_FILES",
     "REPORT_FILES",
     "RESEED_COLUMNS",
     "STATS_COLUMNS",
@@ -75,5 +84,6 @@ __all__ = [
     "table3_rows",
     "tost",
     "write_comparison",
+    "write_ioh_data",
     "write_report",
 ]

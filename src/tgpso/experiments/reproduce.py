@@ -21,7 +21,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from tgpso.analysis import export_dataset, load_dataset, table2_rows, write_report
+from tgpso.analysis import (
+    export_dataset,
+    load_dataset,
+    table2_rows,
+    write_ioh_data,
+    write_report,
+)
 from tgpso.analysis.statistics.tables import TABLE2_COLUMNS, write_csv
 from tgpso.experiments.compare import CompareConfig, run_comparison
 from tgpso.experiments.crossterrain import (
@@ -90,7 +96,9 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
                    resume=resume, progress=lambda p: show(replace(p, total=p.total + cross_total)))
     t_runs = time.perf_counter() - t0
     export_dataset(out)  # data/: what the report is computed from
-    table2 = write_csv(out / "table2.csv", TABLE2_COLUMNS, table2_rows(load_dataset(out)))
+    dataset = load_dataset(out)
+    write_ioh_data(dataset, out)  # ioh/ afresh: a resumed folder's may be of fewer runs
+    table2 = write_csv(out / "table2.csv", TABLE2_COLUMNS, table2_rows(dataset))
     rows = cross_evaluate(optima_from_table2(table2), grounds, settings, workers,
                           progress=lambda done, total: show(
                               Progress(grid + done, grid + total, "cross-terrain")))

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from itertools import pairwise
 
@@ -99,12 +100,18 @@ def _only(scores: Mapping[str, float], keys: Mapping[str, float]) -> dict[str, f
     return {k: v for k, v in scores.items() if k in keys}
 
 
+def _interval(r: Row, key: str) -> str:
+    low, high = number(r, f"{key}_ci_low"), number(r, f"{key}_ci_high")
+    if math.isnan(low) or math.isnan(high):
+        return "[unavailable]"  # a bootstrap over fewer than 2 runs
+    return f"[{low:+.2f}, {high:+.2f}]"
+
+
 def _cell(r: Row) -> str:
     return (f"{r['terrain']} {r['verdict']} (p = {number(r, 'p_value'):.2g}, Holm "
             f"{number(r, 'p_holm'):.2g}; TOST Holm {number(r, 'tost_p_holm'):.2g}; "
-            f"delta {number(r, 'cliffs_delta'):+.2f} [{number(r, 'cliffs_delta_ci_low'):+.2f}, "
-            f"{number(r, 'cliffs_delta_ci_high'):+.2f}], median diff "
-            f"{number(r, 'median_difference'):+.4f})")
+            f"delta {number(r, 'cliffs_delta'):+.2f} {_interval(r, 'cliffs_delta')}, "
+            f"median diff {number(r, 'median_difference'):+.4f})")
 
 
 def significance_findings(stats: Sequence[Row], alpha: float = 0.05) -> list[str]:

@@ -15,6 +15,8 @@ from pathlib import Path
 from tgpso.analysis.load import Comparison
 from tgpso.analysis.paper import display_name
 from tgpso.analysis.report import claims, findings
+from tgpso.analysis.report.anytime_section import AnytimeTables, anytime_section
+from tgpso.analysis.report.markdown import markdown_table
 from tgpso.analysis.statistics.reseeding import reseed_findings
 
 __all__ = ["ReportInputs", "markdown_table", "render_report"]
@@ -42,6 +44,8 @@ class ReportInputs:
     gap_tolerance: float = 0.005
     sensitivity: Sequence[Row] = ()
     """``sensitivity_band.band_rows``; the report has its section only when present."""
+    anytime: AnytimeTables | None = None
+    """The anytime tables (``statistics.anytime_rows``); the section only when present."""
 
 
 def _num(value: object, digits: int = 3) -> str:
@@ -73,13 +77,6 @@ def _float(value: object) -> float:
 def _pair(row: Row, key: str, digits: int = 3) -> str:
     paper = row.get(f"paper_{key}")
     return f"{_num(row.get(key), digits)} / {_num(paper, digits) if paper is not None else '-'}"
-
-
-def markdown_table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    """A GitHub-flavoured Markdown table ('|' in cells escaped)."""
-    def line(cells: Sequence[str]) -> str:
-        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
-    return "\n".join([line(headers), line(["---"] * len(headers)), *map(line, rows)])
 
 
 def _table3(rows: Sequence[Row]) -> str:
@@ -314,5 +311,6 @@ def render_report(inputs: ReportInputs, base: Path, notes: Sequence[str] = ()) -
               "## Convergence (best fitness within 1% of the run's final best)", "",
               _convergence(inputs.convergence) if inputs.convergence else "No searching runs.",
               "", *_gap_section(inputs), *_sensitivity_section(inputs.sensitivity),
+              *(anytime_section(inputs.anytime) if inputs.anytime is not None else []),
               "## Figures", "", *_figures(inputs, base)]
     return "\n".join(lines).rstrip() + "\n"

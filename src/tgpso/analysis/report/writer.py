@@ -4,11 +4,13 @@ folder's compact data alone.
 - ``write_report(results_dir, out_dir)`` reads ``compare.json``, ``data/`` (see ``dataset``)
   and, when present, ``cross_terrain.csv`` and ``landscape/<terrain>/landscape.json`` (see
   ``statistics.gaps``), and writes ``table3.csv``, ``table2.csv``, ``stats.csv``,
-  ``convergence.csv``, ``reseeding.csv``, ``gap.csv`` (only with a landscape),
-  ``figures/*.png`` and ``report.md`` into ``out_dir``.  The same folder gives the same
-  bytes (``tgpso report``).
+  ``convergence.csv``, ``reseeding.csv``, ``gap.csv`` (only with a landscape), the anytime
+  tables (``fixed_budget.csv``, ``budget_verdicts.csv``; ``ert.csv``, ``ecdf.csv`` and
+  ``iqm.csv`` only with a landscape; see ``statistics.anytime_rows``), ``figures/*.png``,
+  ``report.md`` and, when ``out_dir`` has none, the IOHprofiler data ``ioh/`` (see
+  ``ioh_export``) into ``out_dir``.  The same folder gives the same bytes (``tgpso report``).
 - ``write_comparison(compare_dir)`` first exports ``data/`` from the run folders
-  (``runs/``), then writes the report into the comparison folder itself.
+  (``runs/``) and ``ioh/`` from it, then writes the report into the comparison folder itself.
 
 Figures need matplotlib, a core dependency: if it cannot be imported the call fails with
 ``MissingDependencyError`` (the package's one way of reporting a missing package) instead of
@@ -21,15 +23,32 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from tgpso.analysis.dataset import export_dataset, load_dataset
+from tgpso.analysis.ioh_export import IOH_DIR, write_ioh_data
 from tgpso.analysis.load import Comparison
+from tgpso.analysis.report.anytime_section import AnytimeTables
 from tgpso.analysis.report.notes import results_notes
 from tgpso.analysis.report.render import ReportInputs, render_report
 from tgpso.analysis.sensitivity_band import SENSITIVITY_COLUMNS, band_rows
+from tgpso.analysis.statistics.anytime_rows import (
+    BUDGET_VERDICT_COLUMNS,
+    ECDF_COLUMNS,
+    ERT_COLUMNS,
+    FIXED_BUDGET_COLUMNS,
+    IQM_COLUMNS,
+    budget_verdict_rows,
+    ecdf_rows,
+    ert_rows,
+    fixed_budget_rows,
+    iqm_rows,
+    study_budget,
+    study_budgets,
+)
 from tgpso.analysis.statistics.convergence import CONVERGENCE_COLUMNS, convergence_rows
 from tgpso.analysis.statistics.gaps import (
     GAP_COLUMNS,
     GAP_FILE,
     GAP_TOLERANCE,
+    Reference,
     gap_rows,
     read_references,
 )
@@ -45,21 +64,40 @@ from tgpso.analysis.statistics.tables import (
 from tgpso.extras import MissingDependencyError
 from tgpso.results.files import write_atomic
 
-__all__ = ["REPORT_FILES", "write_comparison", "write_report"]
+__all__ = ["OPTIONAL_REPORT_FILES", "REPORT_FILES", "write_comparison", "write_report"]
 
 REPORT_FILES = ("table3.csv", "table2.csv", "stats.csv", "convergence.csv", "reseeding.csv",
-                "report.md")
-"""The text files ``write_report`` writes (besides figures/*.png)."""
+                "fixed_budget.csv", "budget_verdicts.csv", "report.md")
+"""The text files ``write_report`` always writes (besides figures/*.png)."""
+OPTIONAL_REPORT_FILES = (GAP_FILE, "ert.csv", "ecdf.csv", "iqm.csv", "sensitivity.csv")
+"""The text files it writes only when the folder has what they need (a landscape, a
+sensitivity study)."""
 
 
-def _draw(comparison: Comparison, out_dir: Path, reference: str) -> dict[str, Path]:
+def _draw(comparison: Comparison, out_dir: Path, reference: str,
+          references: dict[str, Reference]) -> dict[str, Path]:
     try:
+        from tgpso.analysis.figures.anytime import write_anytime_figures
         from tgpso.analysis.figures.comparison import write_figures
     except ImportError as exc:
         raise MissingDependencyError(
             f"figures need matplotlib, a core dependency of tgpso ({exc}); reinstall tgpso "
             "or pip install matplotlib") from exc
-    return write_figures(comparison, out_dir / "figures", reference)
+    return {**write_figures(comparison, out_dir / "figures", reference),
+            **write_anytime_figures(comparison, references, out_dir / "figures")}
+
+
+def _anytime(comparison: Comparison, references: dict[str, Reference], reference: str,
+             alpha: float) -> AnytimeTables:
+    budgets, left_out = study_budgets(comparison)
+    return AnytimeTables(budgets=budgets, left_out=left_out,
+                         study_budget=study_budget(comparison),
+                         fixed_budget=fixed_budget_rows(comparison, references),
+                         ert=ert_rows(comparison, references),
+                         ecdf=ecdf_rows(comparison, references),
+                         iqm=iqm_rows(comparison, references),
+                         verdicts=budget_verdict_rows(comparison, reference, alpha),
+                         reference=reference)
 
 
 def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Sequence[str] = (),
@@ -80,7 +118,9 @@ def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Seque
     stats = stats_rows(comparison, reference, alpha)
     convergence = convergence_rows(comparison)
     reseeding = reseed_rows(comparison, reference)
-    gap = gap_rows(comparison, read_references(results_dir, comparison), GAP_TOLERANCE)
+    references = read_references(results_dir, comparison)
+    gap = gap_rows(comparison, references, GAP_TOLERANCE)
+    anytime = _anytime(comparison, references, reference, alpha)
     bands = band_rows(results_dir, comparison.terrains)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = {
@@ -90,21 +130,33 @@ def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Seque
         "convergence": write_csv(out_dir / "convergence.csv", CONVERGENCE_COLUMNS,
                                  convergence),
         "reseeding": write_csv(out_dir / "reseeding.csv", RESEED_COLUMNS, reseeding),
+        "fixed_budget": write_csv(out_dir / "fixed_budget.csv", FIXED_BUDGET_COLUMNS,
+                                  anytime.fixed_budget),
+        "budget_verdicts": write_csv(out_dir / "budget_verdicts.csv", BUDGET_VERDICT_COLUMNS,
+                                     anytime.verdicts),
     }
+    for name, columns, rows in (("ert", ERT_COLUMNS, anytime.ert),
+                                ("ecdf", ECDF_COLUMNS, anytime.ecdf),
+                                ("iqm", IQM_COLUMNS, anytime.iqm)):
+        if rows:
+            written[name] = write_csv(out_dir / f"{name}.csv", columns, rows)
     if gap:
         written["gap"] = write_csv(out_dir / GAP_FILE, GAP_COLUMNS, gap)
     if bands:
         written["sensitivity"] = write_csv(out_dir / "sensitivity.csv", SENSITIVITY_COLUMNS,
                                            bands)
-    drawn = _draw(comparison, out_dir, reference) if figures else {}
+    drawn = _draw(comparison, out_dir, reference, references) if figures else {}
     inputs = ReportInputs(comparison=comparison, table3=table3, table2=table2, stats=stats,
                           convergence=convergence, reseeding=reseeding, figures=drawn,
                           reference=reference, alpha=alpha,
                           missing_figures="" if figures else "figures were not requested",
-                          gap=gap, gap_tolerance=GAP_TOLERANCE, sensitivity=bands)
+                          gap=gap, gap_tolerance=GAP_TOLERANCE, sensitivity=bands,
+                          anytime=anytime)
     report = out_dir / "report.md"
     all_notes = [*results_notes(results_dir, comparison.meta), *notes]
     write_atomic(report, render_report(inputs, out_dir, all_notes))
+    if not (out_dir / IOH_DIR).is_dir():
+        written["ioh"] = write_ioh_data(comparison, out_dir)
     return {**written, **drawn, "report": report}
 
 
@@ -112,10 +164,11 @@ def write_comparison(compare_dir: Path, notes: Sequence[str] = (), *, reference:
                      alpha: float = 0.05, figures: bool = True) -> dict[str, Path]:
     """Export ``data/`` from the comparison's run folders, then ``write_report`` into it.
 
-    Returns the written files by name, ``data`` and ``runs_data`` included.
+    Returns the written files by name, ``data``, ``runs_data`` and ``ioh`` included.
     """
     compare_dir = Path(compare_dir)
     evaluations, runs = export_dataset(compare_dir)
+    ioh = write_ioh_data(load_dataset(compare_dir), compare_dir)
     written = write_report(compare_dir, compare_dir, notes=notes, reference=reference,
                            alpha=alpha, figures=figures)
-    return {**written, "data": evaluations, "runs_data": runs}
+    return {**written, "data": evaluations, "runs_data": runs, "ioh": ioh}

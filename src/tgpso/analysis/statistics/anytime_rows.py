@@ -49,7 +49,10 @@ __all__ = [
     "ert_rows",
     "fixed_budget_rows",
     "iqm_rows",
+    "pair_hits",
+    "relative_gaps",
     "run_curve",
+    "study_budget",
     "study_budgets",
 ]
 
@@ -73,13 +76,17 @@ def run_curve(run: Run) -> np.ndarray:
     return at.best_so_far(run.column("reward"), run.columns["failed"])
 
 
-def study_budgets(comparison: Comparison) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """(budgets reported, budgets left out): those up to the study's budget (compare.json's
-    ``budget``, else the longest run)."""
+def study_budget(comparison: Comparison) -> int:
+    """The study's budget: compare.json's ``budget``, else the longest run's evaluations."""
     budget = comparison.meta.get("budget")
-    if not isinstance(budget, int) or isinstance(budget, bool):
-        budget = max(run.n_evaluations for run in comparison.runs.values())
-    return at.budgets_within(budget)
+    if isinstance(budget, int) and not isinstance(budget, bool) and budget > 0:
+        return budget
+    return max(run.n_evaluations for run in comparison.runs.values())
+
+
+def study_budgets(comparison: Comparison) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """(budgets reported, budgets left out): those up to the study's budget."""
+    return at.budgets_within(study_budget(comparison))
 
 
 def _values(runs: Sequence[Run], budget: int) -> np.ndarray:
