@@ -122,3 +122,27 @@ def test_a_single_run_per_method_gives_unavailable_intervals(
     text = written["report"].read_text()
     assert "[unavailable]" in text  # the statistics' and the IQM's intervals alike
     assert "[nan" not in text and "nan]" not in text
+
+
+def test_a_study_shorter_than_every_budget_still_reports(
+        make_compare: Callable[..., Path], tmp_path: Path) -> None:
+    root = make_compare("short", terrains=("rock",), seeds=(0, 1), n_iter=2, per_iter=3)
+    export_dataset(root)
+    _landscape(root, "rock", 0.66)
+    written = write_report(root, tmp_path / "out", figures=False)
+    text = written["report"].read_text()
+    assert "No fixed budget (40, 100, 200, 600 evaluations) is within this study's budget " \
+           "of 6" in text
+    assert "### Fixed target: expected running time (ERT)" in text  # targets need no budget
+    assert "### Fixed budget" not in text and "### Verdicts at each budget" not in text
+
+
+def test_only_the_fixed_gait_has_no_running_time(make_compare: Callable[..., Path],
+                                                 tmp_path: Path) -> None:
+    root = make_compare("fixed", terrains=("rock",), algorithms=("fixed",), seeds=(0, 1))
+    export_dataset(root)
+    _landscape(root, "rock", 0.66)
+    written = write_report(root, tmp_path / "out")
+    text = written["report"].read_text()
+    assert "### Fixed budget" in text and "No reference optimum" not in text
+    assert "### Fixed target" not in text and not any(k.startswith("anytime") for k in written)

@@ -32,6 +32,8 @@ class AnytimeTables:
     iqm: Sequence[Row] = ()
     verdicts: Sequence[Row] = ()
     reference: str = "tgpso"
+    has_reference_optimum: bool = False
+    """Whether some terrain has a reference optimum (its landscape), for the targets."""
 
 
 def _float(value: object) -> float:
@@ -41,8 +43,8 @@ def _float(value: object) -> float:
 def _cells(rows: Sequence[Row], keys: Sequence[str]) -> dict[tuple[str, ...], dict[object, Row]]:
     """Rows grouped by ``keys`` (in first-seen order), each a map budget/target -> row."""
     out: dict[tuple[str, ...], dict[object, Row]] = {}
-    column = "budget" if "budget" in rows[0] else "target_gap"
     for r in rows:
+        column = "budget" if "budget" in r else "target_gap"
         out.setdefault(tuple(str(r[k]) for k in keys), {})[r[column]] = r
     return out
 
@@ -114,6 +116,10 @@ def _verdicts(t: AnytimeTables) -> str:
 
 
 def _budget_phrase(t: AnytimeTables) -> str:
+    if not t.budgets:
+        return ("No fixed budget (" + ", ".join(str(b) for b in t.left_out) + " evaluations) "
+                f"is within this study's budget of {t.study_budget}: no fixed-budget table, "
+                "ECDF, IQM or verdicts per budget.")
     text = ("Budgets: " + ", ".join(str(b) for b in t.budgets) + " evaluations")
     if t.left_out:
         text += (" (" + ", ".join(str(b) for b in t.left_out) + " left out: beyond this "
@@ -130,10 +136,11 @@ def anytime_section(t: AnytimeTables) -> list[str]:
              "rliable report it. A run's curve is its best reward so far after each "
              "evaluation, in evaluation order (a failed evaluation is no improvement). "
              f"{_budget_phrase(t)} The fixed gait (one evaluation, no search) is in the "
-             "fixed-budget table and the verdicts, not in ERT, ECDF or IQM.", "",
-             "### Fixed budget: best reward within the budget", "",
-             "Median over seeds (inter-quartile range) of each run's best reward within the "
-             "first b evaluations (`fixed_budget.csv`).", "", _fixed_budget(t), ""]
+             "fixed-budget table and the verdicts, not in ERT, ECDF or IQM.", ""]
+    if t.fixed_budget:
+        lines += ["### Fixed budget: best reward within the budget", "",
+                  "Median over seeds (inter-quartile range) of each run's best reward within the "
+                  "first b evaluations (`fixed_budget.csv`).", "", _fixed_budget(t), ""]
     if t.ert:
         lines += ["### Fixed target: expected running time (ERT)", "",
                   f"Targets are gaps of {gaps} of the terrain's reference optimum (reward >= "
@@ -141,8 +148,9 @@ def anytime_section(t: AnytimeTables) -> list[str]:
                   "simulated restarts: the evaluations of every run until it reached the "
                   "target or ended, successful or not, summed and divided by the runs that "
                   "reached it (shown in brackets); \"not reached\": no run did "
-                  "(`ert.csv`).", "", _ert(t), "",
-                  "### ECDF: (terrain x target) pairs reached", "",
+                  "(`ert.csv`).", "", _ert(t), ""]
+    if t.ecdf:
+        lines += ["### ECDF: (terrain x target) pairs reached", "",
                   "The share of the (terrain x target) pairs reached within the budget, each "
                   "pair averaged over its runs (the empirical runtime distribution; the curves "
                   "are in `figures/anytime_ecdf.png`, `ecdf.csv`).", "", _ecdf(t), "",
@@ -153,7 +161,7 @@ def anytime_section(t: AnytimeTables) -> list[str]:
                   f"within each terrain, {IQM_RESAMPLES} resamples, generator fixed per method "
                   "and budget; `iqm.csv`). Lower is better; negative: beyond the reference "
                   "optimum.", "", _iqm(t), ""]
-    else:
+    if not t.has_reference_optimum:
         lines += ["No reference optimum (`landscape/<terrain>/landscape.json`): the targets, "
                   "ERT, ECDF and IQM of the gap need one.", ""]
     if t.verdicts:

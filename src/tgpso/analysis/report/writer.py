@@ -97,7 +97,8 @@ def _anytime(comparison: Comparison, references: dict[str, Reference], reference
                          ecdf=ecdf_rows(comparison, references),
                          iqm=iqm_rows(comparison, references),
                          verdicts=budget_verdict_rows(comparison, reference, alpha),
-                         reference=reference)
+                         reference=reference,
+                         has_reference_optimum=any(r.reward > 0 for r in references.values()))
 
 
 def write_report(results_dir: Path, out_dir: Path | None = None, *, notes: Sequence[str] = (),
