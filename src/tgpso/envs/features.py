@@ -1,4 +1,6 @@
-"""What the robot senses over one gait cycle, as a fixed vector of named features.
+"""What the robot senses, as fixed vectors of named features: over one gait cycle
+(``OBSERVATION_FEATURES``, the gait-level environment) or at one instant
+(``SENSOR_FEATURES``, the joint-level environment).
 
 The features are computed from a mapping that holds only the traces in ``SENSED_TRACES``
 (encoders, IMU, foot forces, servo torque and power): ``sensed_traces`` copies nothing else
@@ -14,11 +16,12 @@ import numpy as np
 
 from tgpso.control.sensing import gravity_aligned_heights_m
 from tgpso.metrics.stance import StanceSettings, stance_mask
-from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
-from tgpso.signals import PRIVILEGED_CHANNELS, SENSED_CHANNELS, Signals
+from tgpso.model.hexapod import joint_names
+from tgpso.robot import DEFAULT_ROBOT, N_LEGS, RobotGeometry
+from tgpso.signals import PRIVILEGED_CHANNELS, SENSED_CHANNELS, Signals, channel
 
-__all__ = ["OBSERVATION_FEATURES", "PRIVILEGED_TRACES", "SENSED_TRACES", "sensed_features",
-           "sensed_traces"]
+__all__ = ["OBSERVATION_FEATURES", "PRIVILEGED_TRACES", "SENSED_TRACES", "SENSOR_FEATURES",
+           "sensed_features", "sensed_traces", "sensor_vector"]
 
 SENSED_TRACES: tuple[str, ...] = SENSED_CHANNELS
 """``Signals`` fields the robot measures on board, as the sensor declaration marks them."""
@@ -111,3 +114,34 @@ def sensed_features(traces: Mapping[str, np.ndarray], gait_params: np.ndarray,
     if out.shape != (len(OBSERVATION_FEATURES),):
         raise AssertionError("features: vector and OBSERVATION_FEATURES disagree")
     return out
+
+
+def _items(shape: tuple[int, ...]) -> tuple[str, ...]:
+    """Names of the values of one sample of a trace of ``shape``."""
+    if shape == (3 * N_LEGS,):
+        return tuple(joint_names())
+    if shape == (N_LEGS,):
+        return tuple(f"leg{i + 1}" for i in range(N_LEGS))
+    if shape == (4,):
+        return ("w", "x", "y", "z")
+    if shape == (3,):
+        return ("x", "y", "z")
+    raise AssertionError(f"features: no item names for a sample of shape {shape}")
+
+
+SENSOR_FEATURES: tuple[str, ...] = tuple(
+    f"{name}.{item}" for name in SENSED_TRACES for item in _items(channel(name).shape))
+"""The joint-level observation: the last sample of every on-board trace, ``trace.item``, in
+the order of the sensor declaration (``tgpso.signals.SENSORS``, SI units as the trace's
+suffix): ``body_quat.{w,x,y,z}`` (AHRS), ``body_gyro_radps.{x,y,z}`` and
+``body_acc_mps2.{x,y,z}`` (IMU, body frame), then per joint (``leg1_coxa`` ... ``leg6_tibia``,
+leg-major) ``joint_pos_rad``, ``joint_vel_radps``, ``joint_torque_nm`` (applied) and
+``joint_power_w``, then ``foot_force_n.leg1`` ... ``leg6``."""
+
+
+def sensor_vector(traces: Mapping[str, np.ndarray]) -> np.ndarray:
+    """The ``SENSOR_FEATURES`` of the last sample of ``traces`` (``sensed_traces``), float64."""
+    out = np.concatenate([np.ravel(traces[name][-1]) for name in SENSED_TRACES])
+    if out.shape != (len(SENSOR_FEATURES),):
+        raise AssertionError("features: vector and SENSOR_FEATURES disagree")
+    return out.astype(np.float64, copy=False)

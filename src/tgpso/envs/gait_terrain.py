@@ -26,37 +26,27 @@ nothing in the physics draws from.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from tgpso.control.adaptive import oracle_sinkage_m
 from tgpso.control.sensing import EstimatorSettings, SinkageEstimate, estimate_sinkage
+from tgpso.envs.base import TerrainEnv, check_count, finite_or_none
 from tgpso.envs.features import OBSERVATION_FEATURES, sensed_features, sensed_traces
 from tgpso.gait.oscillator import GaitOscillator
 from tgpso.gait.params import BOUNDS, GaitParams
 from tgpso.ground.base import GroundModel
-from tgpso.ground.courses import Course, parse_course
-from tgpso.ground.patches import GroundLayout
-from tgpso.ground.presets import TERRAIN_PRESETS
-from tgpso.metrics.constraints import DEFAULT_LIMITS, ConstraintLimits, violated_constraints
-from tgpso.metrics.summary import DEFAULT_SETTINGS, MetricsSettings, compute_metrics
+from tgpso.ground.courses import Course
+from tgpso.metrics.constraints import DEFAULT_LIMITS, ConstraintLimits
+from tgpso.metrics.summary import DEFAULT_SETTINGS, MetricsSettings
 from tgpso.model.scene import PhysicsSettings
-from tgpso.reward import (
-    DEFAULT_CONSTANTS,
-    RewardConstants,
-    RewardResult,
-    compute_reward,
-    failed_reward,
-)
+from tgpso.reward import DEFAULT_CONSTANTS, RewardConstants
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.signals import Signals
-from tgpso.sim import Simulator
-from tgpso.terrain.weights import ObjectiveWeights, weights_for
+from tgpso.terrain.weights import ObjectiveWeights
 
 __all__ = ["GaitTerrainEnv", "GaitTerrainSettings"]
 
@@ -67,9 +57,6 @@ _CONTEXT_S = 1.0
 _ACTION_TOLERANCE = 1e-6
 """An action this far outside the gait box (rounding of a float32 policy) is clipped into it;
 further out is an error."""
-
-_REWARD_TERMS = ("speed_score", "stability_score", "efficiency_score", "raw_reward", "penalty",
-                 "reward")
 
 
 @dataclass(frozen=True)
@@ -96,27 +83,7 @@ class GaitTerrainSettings:
             raise ValueError("gait env: ramp_cycles and transition_cycles must be > 0")
 
 
-def _number(value: float) -> float | None:
-    """``value``, or None when it is not finite (NaN in ``info`` would not equal itself)."""
-    return value if math.isfinite(value) else None
-
-
-def _terrain(terrain: str | GroundModel | Course) -> GroundModel | Course:
-    if isinstance(terrain, (GroundModel, Course)):
-        return terrain
-    if not isinstance(terrain, str):
-        raise ValueError(f"gait env: terrain must be a preset name, a course spec, a ground "
-                         f"model or a Course, got {type(terrain).__name__}")
-    if terrain in TERRAIN_PRESETS:
-        return TERRAIN_PRESETS[terrain]
-    try:
-        return parse_course(terrain)
-    except ValueError as exc:
-        raise ValueError(f"gait env: terrain {terrain!r} is neither a preset "
-                         f"({', '.join(TERRAIN_PRESETS)}) nor a course spec: {exc}") from None
-
-
-class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
+class GaitTerrainEnv(TerrainEnv):
     """One gait cycle per step on ``terrain`` (module docstring).
 
     ``terrain``: a preset name, a course spec (``"rock:2,dry-sand:2"`` or a course ``.toml``),
@@ -124,37 +91,13 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
     ``episode_cycles``: cycles until truncation.
     """
 
-    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (gymnasium's attribute)
-
     def __init__(self, terrain: str | GroundModel | Course = "rock", seed: int | None = None,
                  episode_cycles: int = 20, settings: GaitTerrainSettings | None = None,
                  robot: RobotGeometry = DEFAULT_ROBOT) -> None:
-        if isinstance(episode_cycles, bool) or not isinstance(episode_cycles, int) or (
-                episode_cycles < 1):
-            raise ValueError(f"gait env: episode_cycles must be an integer >= 1, "
-                             f"got {episode_cycles!r}")
-        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)
-                                 or seed < 0):
-            raise ValueError(f"gait env: seed must be an integer >= 0 or None, got {seed!r}")
+        self.episode_cycles = check_count(episode_cycles, "episode_cycles", "gait env")
         self.settings = settings or GaitTerrainSettings()
-        self.robot, self.episode_cycles, self._seed = robot, episode_cycles, seed
-        self.terrain = _terrain(terrain)
-        if isinstance(self.terrain, Course):
-            self.layout = self.terrain.layout()
-            self.finish_x_m: float | None = self.terrain.stop_x_m
-        else:
-            self.layout = GroundLayout.uniform(self.terrain)
-            self.finish_x_m = None
-        if self.settings.weights is None:
-            missing = [p.ground.name for p in self.layout.patches
-                       if p.ground.terrain_class is None]
-            if missing:
-                raise ValueError(f"gait env: ground {', '.join(missing)} has no terrain class "
-                                 f"to take reward weights from; pass settings.weights")
-        ground = self.terrain.layout() if isinstance(self.terrain, Course) else self.terrain
-        self.sim = Simulator(ground, robot, self.settings.physics, self.settings.settle_s,
-                             nthread=1)
-        self.dt_s = self.sim.dt_s
+        s = self.settings
+        super().__init__(terrain, seed, robot, s.physics, s.settle_s, s.weights, "gait env")
         self._low = np.array([b[0] for b in BOUNDS], dtype=np.float64)
         self._high = np.array([b[1] for b in BOUNDS], dtype=np.float64)
         self.action_space = spaces.Box(self._low, self._high, dtype=np.float64)
@@ -175,19 +118,11 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
-        if seed is None and self._seed is not None:
-            seed, self._seed = self._seed, None
-        super().reset(seed=seed)
-        if options:
-            raise ValueError(f"gait env: reset takes no options, got {sorted(options)}")
+        self._seed_reset(seed, options)
         self._reset_episode()
         obs = np.zeros(len(OBSERVATION_FEATURES), dtype=np.float64)
         x = 0.0
-        return obs, {"true_class": self._class_at(x), "x_m": x, "time_s": 0.0}
-
-    def _class_at(self, x_m: float) -> str | None:
-        patch = int(self.layout.patch_index(np.array([x_m]))[0])
-        return self.layout.patches[patch].ground.terrain_class
+        return obs, {"true_class": self.class_at(x), "x_m": x, "time_s": 0.0}
 
     def _gait(self, action: np.ndarray) -> GaitParams:
         a = np.asarray(action, dtype=np.float64)
@@ -235,22 +170,11 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
         start_s, stop_s = start_step * self.dt_s, self._steps * self.dt_s
         mid = min(targets.shape[0] // 2, latest.n_steps - 1)
         x = float(latest.com_pos_m[mid, 0])
-        cls = self._class_at(x)
-        weights = s.weights or (weights_for(cls) if cls is not None else None)
-        failure = trace.failure
-        metrics = None
-        if failure is None:
-            metrics = compute_metrics(window, (start_s, stop_s), self.robot, s.metrics)
-            if metrics.min_body_clearance_m <= s.limits.min_clearance_m:
-                failure = "fell: the body touched the ground"
-        result: RewardResult
-        if failure is not None or metrics is None or weights is None:
-            result = failed_reward(failure or "no weights", weights, (), s.reward)
-        else:
-            violations = violated_constraints(metrics, s.limits, self.robot)
-            result = compute_reward(metrics, weights, violations, s.reward)
-        finished = (self.finish_x_m is not None
-                    and float(latest.com_pos_m[-1, 0]) >= self.finish_x_m)
+        cls = self.class_at(x)
+        scored = self.score_window(window, (start_s, stop_s), self.weights_at(cls),
+                                   trace.failure, s.metrics, s.limits, s.reward)
+        result, metrics, failure = scored.result, scored.metrics, scored.failure
+        finished = self.finished(float(latest.com_pos_m[-1, 0]))
         terminated = failure is not None or finished
         truncated = not terminated and self._cycles >= self.episode_cycles
         self._done = terminated or truncated
@@ -258,14 +182,16 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
             obs = np.zeros_like(obs)
         info: dict[str, Any] = {
             "true_class": cls,
-            "true_sinkage_m": _number(metrics.sinkage_m) if metrics is not None else None,
-            "landing_true_sinkage_m": _number(float(np.mean(truths))) if truths else None,
+            "true_sinkage_m": finite_or_none(metrics.sinkage_m) if metrics is not None
+            else None,
+            "landing_true_sinkage_m": finite_or_none(float(np.mean(truths))) if truths
+            else None,
             "x_m": x,
             "time_s": stop_s,
             "failure": failure,
             "finished": finished,
             "violations": result.violations,
-            "reward_terms": {k: _number(float(getattr(result, k))) for k in _REWARD_TERMS},
+            "reward_terms": self.reward_terms(result),
         }
         return obs, float(result.reward), terminated, truncated, info
 
@@ -304,7 +230,3 @@ class GaitTerrainEnv(gym.Env[np.ndarray, np.ndarray]):
                                      window.gravity_mps2)
         self._accepted_until = until
         return estimates, window, first
-
-    def close(self) -> None:
-        self.sim.close()
-        super().close()
