@@ -62,8 +62,7 @@ def joint_env(terrain: str, seconds: float, repeats: int) -> dict[str, float]:
     sim, n = inner.sim, inner.interval_steps
     intervals = round(seconds / (n * inner.dt_s))
     held = np.repeat(_gait_targets(inner.dt_s, intervals * n)[::n], n, axis=0)
-    low, high = inner._low, inner._high
-    actions = 2.0 * (held[::n] - low) / (high - low) - 1.0
+    actions = inner.action_of(held[::n])
     sim_s = intervals * n * inner.dt_s
 
     def intervals_only(signals: bool) -> None:

@@ -40,9 +40,9 @@ def _gait_actions(env: envs.JointTerrainEnv, n: int, gait: GaitParams = FAST) ->
     targets = osc.next_cycle().joint_targets_rad
     while targets.shape[0] < steps:
         targets = np.concatenate([targets, osc.next_cycle().joint_targets_rad])
-    held = targets[:steps:env.interval_steps]
-    low, high = envs.joint_terrain.joint_ranges_rad(env.sim.scene.model)
-    return 2.0 * (held - low) / (high - low) - 1.0
+    actions = env.action_of(targets[:steps:env.interval_steps])
+    assert np.allclose(env.targets_rad(actions[5]), targets[5 * env.interval_steps])
+    return actions
 
 
 def _episode(env: envs.JointTerrainEnv, seed: int, actions: np.ndarray):
@@ -68,6 +68,8 @@ def test_the_action_maps_onto_the_model_joint_ranges(env: envs.JointTerrainEnv) 
     assert np.allclose(env.targets_rad(-np.ones(18)), np.tile(low, 6))
     assert np.allclose(env.targets_rad(np.ones(18)), np.tile(high, 6))
     assert np.allclose(env.targets_rad(np.zeros(18)), np.tile((low + high) / 2, 6))
+    assert np.allclose(env.action_of(np.tile(high, 6)), 1.0)
+    assert np.array_equal(env.action_of(np.tile(high + 0.5, 6)), np.ones(18))  # clipped
     # the standing action is the pose the episode starts in: holding it keeps the robot there
     stand = env.targets_rad(env.standing_action)
     assert np.allclose(stand, env.sim.scene.model.key_ctrl[0, :18])

@@ -154,8 +154,7 @@ class JointTerrainEnv(TerrainEnv):
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float64)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(SENSOR_FEATURES),),
                                             dtype=np.float64)
-        stand = self.sim.scene.model.key_ctrl[0, :n]
-        self.standing_action = np.clip((stand - self._low) / self._half - 1.0, -1.0, 1.0)
+        self.standing_action = self.action_of(self.sim.scene.model.key_ctrl[0, :n])
         """The action that holds the standing pose of ``reset``."""
         if self.sim.settle_failure is None:
             self._standing_obs = sensor_vector(sensed_traces(_standing_reading(self)))
@@ -192,6 +191,12 @@ class JointTerrainEnv(TerrainEnv):
         if np.any(np.abs(a) > 1.0 + _ACTION_TOLERANCE):
             raise ValueError(f"joint env: action {a.tolist()} outside [-1, 1]")
         return self._low + (np.clip(a, -1.0, 1.0) + 1.0) * self._half
+
+    def action_of(self, targets_rad: np.ndarray) -> np.ndarray:
+        """The normalised action(s) of joint targets (..., 18) (rad), clipped to [-1, 1]:
+        the inverse of ``targets_rad`` (e.g. to drive the env with a gait's targets)."""
+        a = (np.asarray(targets_rad, dtype=np.float64) - self._low) / self._half - 1.0
+        return np.clip(a, -1.0, 1.0)
 
     # --- one interval -------------------------------------------------------------------
 
