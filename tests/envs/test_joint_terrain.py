@@ -245,3 +245,23 @@ def test_gymnasium_make_builds_the_registered_env() -> None:
         assert e.observation_space.contains(obs) and 0.0 <= reward <= 1.0
     finally:
         e.close()
+
+
+def test_on_soil_the_standing_robot_is_sensed_and_its_sinkage_is_in_info() -> None:
+    """Deformable soil: the soil's state actuators take no action, the reset observation
+    reads the settled soil's foot forces, and the truth reports the static sinkage."""
+    e = envs.JointTerrainEnv("dry-sand", episode_intervals=20)
+    try:
+        assert e.action_space.shape == (18,) and e.sim.scene.model.nu > 18
+        obs0, info0 = e.reset(seed=0)
+        assert info0["true_class"] == "sand"
+        for _ in range(20):
+            obs, _, term, _, info = e.step(e.standing_action)
+        for o in (obs0, obs):
+            forces = [v for k, v in zip(envs.SENSOR_FEATURES, o, strict=True)
+                      if k.startswith("foot_force_n")]
+            assert abs(sum(forces) - DEFAULT_ROBOT.weight_n) < 0.01 * DEFAULT_ROBOT.weight_n
+        # about 2 cm of static sinkage on dry sand (tgpso.robot: LegGeometry.pad_radius_m)
+        assert not term and 0.01 < info["true_sinkage_m"] < 0.04
+    finally:
+        e.close()
