@@ -20,8 +20,10 @@ interval (10 ms by default), on a terrain or course.
   before it (stance phases that began earlier), under the weights of the true class of the
   patch under the COM at the window's middle (or ``settings.weights``).  Speed, COM height
   fluctuation and cost of transport are properties of a stretch of walking, not of 10 ms
-  (over one interval the robot moves about 3 mm, below the COT's minimum distance), so each
-  interval is scored by the walking it closes; the reward stays in [0, 1] like a cycle's.
+  (over one interval the COM height barely changes, so its fluctuation term would always be
+  full, and the COT would divide the work of a fraction of a step by a few millimetres), so
+  each interval is scored by the walking it closes; the reward stays in [0, 1] like a
+  cycle's.
 - ``info``: the reward terms, the violated constraints, the true class and true stance
   sinkage of the window, and ``privileged``: the last sample of every privileged trace (COM,
   body and foot positions, ground height), for the judge, not the policy.
