@@ -23,6 +23,7 @@ undisturbed ground surface at ``ground_height_m`` under each foot.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -69,7 +70,7 @@ class Channel:
     @property
     def width(self) -> int:
         """Values per sample."""
-        return int(np.prod(self.shape))
+        return math.prod(self.shape)
 
 
 SENSORS: tuple[Channel, ...] = (
