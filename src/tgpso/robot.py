@@ -161,5 +161,21 @@ class RobotGeometry:
         area = math.sqrt(max(s * (s - a) * (s - b) * (s - c), 0.0))
         return float(area / s)
 
+    def nominal_support_margin_m(self, legs: tuple[int, ...] | list[int]) -> float:
+        """Distance (m) from the body centre to the nearest edge of the convex polygon of the
+        nominal feet of ``legs`` (zero-based, at least three); 0 if the centre is outside.
+
+        The nominal feet lie on one circle, so the polygon's edges join legs that follow each
+        other in azimuth (leg order).  For a tripod this is its triangle's inradius.
+        """
+        order = sorted(set(legs))
+        if len(order) < 3:
+            raise ValueError("robot: a support polygon needs at least three legs")
+        feet = self.nominal_feet_body_m()[order, :2]
+        nxt = np.roll(feet, -1, axis=0)
+        edge = nxt - feet
+        cross = edge[:, 0] * -feet[:, 1] - edge[:, 1] * -feet[:, 0]  # centre left of the edge
+        return float(max(np.min(cross / np.hypot(edge[:, 0], edge[:, 1])), 0.0))
+
 
 DEFAULT_ROBOT = RobotGeometry()

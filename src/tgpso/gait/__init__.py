@@ -1,7 +1,9 @@
-"""Pure-NumPy gait: parameters and bounds (``params``), tripod foot trajectories and open-loop
-joint targets (``trajectory``), leg IK/FK (``kinematics``), a phase-carrying oscillator for
-gait changes while walking (``oscillator``), and gait sampling over the box (``sampling``)."""
+"""Pure-NumPy gait: parameters and bounds (``params``), gait families (tripod, tetrapod, ripple,
+wave: ``families``), their foot trajectories and open-loop joint targets (``trajectory``), leg
+IK/FK (``kinematics``), a phase-carrying oscillator for gait and family changes while walking
+(``oscillator``), and gait sampling over the box (``sampling``)."""
 
+from tgpso.gait.families import FAMILIES, FAMILY_NAMES, TRIPOD, GaitFamily, gait_family
 from tgpso.gait.kinematics import UnreachableFootError
 from tgpso.gait.oscillator import CycleTargets, GaitOscillator
 from tgpso.gait.params import BOUNDS, FIXED_GAIT, GaitParams
@@ -15,11 +17,16 @@ from tgpso.gait.trajectory import (
 
 __all__ = [
     "BOUNDS",
+    "FAMILIES",
+    "FAMILY_NAMES",
     "FIXED_GAIT",
+    "TRIPOD",
     "CycleTargets",
+    "GaitFamily",
     "GaitOscillator",
     "GaitParams",
     "UnreachableFootError",
+    "gait_family",
     "joint_targets_at_phase_rad",
     "joint_targets_rad",
     "joint_targets_rad_batch",

@@ -1,4 +1,4 @@
-"""Tripod foot trajectories in the body frame and the joint targets that track them.
+"""Foot trajectories of any gait family in the body frame and the joint targets that track them.
 
 SPEC section 2.  Walking is along the body's +x.  Duty factor 0.5: within each cycle of
 period 1/f the gait phase ``phi = (t f) mod 1``; tripod {1,3,5} swings for phi in [0, 0.5)
@@ -23,6 +23,15 @@ Start-up: at t = 0 all six feet stand at their nominal positions.  Over the firs
 e(t) = (1 - cos(pi t / t_ramp)) / 2, t_ramp = ramp_cycles / f (then e = 1): positions and
 velocities start at zero and nothing jumps, and the three stance feet always move together.
 The first cycle starts with {1,3,5} swinging.
+
+Other gait families (``tgpso.gait.families``; every function takes ``family``, default the
+tripod): leg i lifts off at phase o_i and swings for the 1 - beta of the cycle after it, with
+swing progress s = ((phi - o_i) mod 1) / (1 - beta) and stance progress
+u = ((phi - o_i - (1 - beta)) mod 1) / beta.  The stroke is beta L (stance x = beta L (1/2 - u),
+swing x = beta L (-1/2 + g(s))), so the stance feet still move back at L f and v = L f; the
+lift is as above.  The ground cycloid becomes g(s) = s - sin(2 pi s) / (2 pi beta), which keeps
+its zero ground speed at both ends (for the tripod, beta = 1/2, the formula above).  For the
+tripod every array is the one of the formulas above, bit for bit.
 """
 
 from __future__ import annotations
@@ -35,6 +44,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.kinematics import (
     UnreachableFootError,
     body_feet_ik,
@@ -42,7 +52,7 @@ from tgpso.gait.kinematics import (
     legs_ik_xyz,
 )
 from tgpso.gait.params import GaitParams
-from tgpso.robot import DEFAULT_ROBOT, N_LEGS, TRIPOD_GROUPS, RobotGeometry
+from tgpso.robot import DEFAULT_ROBOT, N_LEGS, RobotGeometry
 
 __all__ = [
     "DUTY_FACTOR",
@@ -61,22 +71,11 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 SwingProfile = Literal["body-cycloid", "ground-cycloid"]
 SWING_PROFILES: tuple[SwingProfile, ...] = ("body-cycloid", "ground-cycloid")
-DUTY_FACTOR = 0.5
-"""Fraction of each cycle a foot spends in stance (tripod gait)."""
+DUTY_FACTOR = TRIPOD.duty_factor
+"""Fraction of each cycle a foot spends in stance (tripod gait; ``GaitFamily.duty_factor``)."""
 
 _PROFILE_SIN_DIVISOR = {"body-cycloid": 2.0 * math.pi, "ground-cycloid": math.pi}
-
-
-def _leg_group() -> NDArray[np.intp]:
-    """Tripod group (0 = {1,3,5}, 1 = {2,4,6}) of each leg, shape (6,)."""
-    group = np.empty(N_LEGS, dtype=np.intp)
-    for g, legs in enumerate(TRIPOD_GROUPS):
-        group[list(legs)] = g
-    return group
-
-
-_LEG_GROUP = _leg_group()
-_IN_SECOND_TRIPOD = _LEG_GROUP == 1
+"""Of the tripod (beta = 1/2); the ground cycloid's is 2 pi beta (``_sin_divisor``)."""
 _CHUNK_ROWS = 4096
 """(gait, time) samples per chunk in :func:`_joint_targets` (measured: 1k-8k all fine)."""
 
@@ -90,15 +89,14 @@ def ramp_envelope(t_s: ArrayLike, step_frequency_hz: float, ramp_cycles: float =
     return _envelope(t * step_frequency_hz, ramp_cycles)
 
 
-def swing_mask(gait: GaitParams, t_s: ArrayLike) -> NDArray[np.bool_]:
-    """True where a leg is in swing, shape (T, 6); exactly half the cycle per leg.
+def swing_mask(gait: GaitParams, t_s: ArrayLike,
+               family: GaitFamily = TRIPOD) -> NDArray[np.bool_]:
+    """True where a leg is in swing, shape (T, 6); the family's 1 - beta of the cycle per leg.
 
     Purely phase-based: during the ramp-in a "swinging" foot may lift by almost nothing.
     """
     t = _check_times(t_s)
-    phase = np.mod(t * gait.step_frequency_hz, 1.0)
-    first = phase < 0.5
-    return first[:, None] != _IN_SECOND_TRIPOD
+    return family.swinging(np.mod(t * gait.step_frequency_hz, 1.0))
 
 
 def foot_targets_body_m(
@@ -108,9 +106,11 @@ def foot_targets_body_m(
     ramp_cycles: float = 1.0,
     *,
     swing_profile: SwingProfile = "body-cycloid",
+    family: GaitFamily = TRIPOD,
 ) -> FloatArray:
     """Foot-centre targets (m) in the body frame at times t_s (s), shape (T, 6, 3)."""
-    feet = foot_targets_body_m_batch([gait], t_s, robot, ramp_cycles, swing_profile=swing_profile)
+    feet = foot_targets_body_m_batch([gait], t_s, robot, ramp_cycles, swing_profile=swing_profile,
+                                     family=family)
     return feet[0]
 
 
@@ -121,14 +121,16 @@ def foot_targets_body_m_batch(
     ramp_cycles: float = 1.0,
     *,
     swing_profile: SwingProfile = "body-cycloid",
+    family: GaitFamily = TRIPOD,
 ) -> FloatArray:
     """Foot-centre targets (m) for several gaits on one time grid (s), shape (B, T, 6, 3)."""
     t = _check_times(t_s)
     _check_ramp(ramp_cycles)
-    divisor = _sin_divisor(swing_profile)
+    divisor = _sin_divisor(swing_profile, family)
     theta = _gait_array(gaits)
     length, height, freq = (theta[:, k, None] for k in range(3))  # (B, 1)
-    dx, dz = _leg_offsets(length, height, t[None, :] * freq, ramp_cycles, divisor)  # (B, T, 6)
+    dx, dz = _leg_offsets(length, height, t[None, :] * freq, ramp_cycles, divisor,
+                          family)  # (B, T, 6)
     nominal = robot.nominal_feet_body_m()
     feet = np.empty((*dx.shape, 3))
     feet[..., 0] = nominal[:, 0] + dx
@@ -144,6 +146,7 @@ def joint_targets_rad(
     ramp_cycles: float = 1.0,
     *,
     swing_profile: SwingProfile = "body-cycloid",
+    family: GaitFamily = TRIPOD,
 ) -> FloatArray:
     """Joint targets (rad) at times t_s (s), shape (T, 18), leg-major (leg 1 coxa, femur,
     tibia, leg 2 ...).
@@ -151,7 +154,8 @@ def joint_targets_rad(
     Raises :class:`~tgpso.gait.kinematics.UnreachableFootError` naming the leg, the time, the
     target and the gait if any foot target is out of reach.
     """
-    return _joint_targets([gait], t_s, robot, ramp_cycles, swing_profile, batched=False)[0]
+    return _joint_targets([gait], t_s, robot, ramp_cycles, swing_profile, family,
+                          batched=False)[0]
 
 
 def joint_targets_rad_batch(
@@ -161,12 +165,14 @@ def joint_targets_rad_batch(
     ramp_cycles: float = 1.0,
     *,
     swing_profile: SwingProfile = "body-cycloid",
+    family: GaitFamily = TRIPOD,
 ) -> FloatArray:
     """Joint targets (rad) for several gaits on one time grid (s), shape (B, T, 18).
 
     The unreachable-target error names the gait at fault (see :func:`joint_targets_rad`).
     """
-    return _joint_targets(list(gaits), t_s, robot, ramp_cycles, swing_profile, batched=True)
+    return _joint_targets(list(gaits), t_s, robot, ramp_cycles, swing_profile, family,
+                          batched=True)
 
 
 def _joint_targets(
@@ -175,6 +181,7 @@ def _joint_targets(
     robot: RobotGeometry,
     ramp_cycles: float,
     swing_profile: str,
+    family: GaitFamily,
     *,
     batched: bool,
 ) -> FloatArray:
@@ -185,7 +192,7 @@ def _joint_targets(
     """
     t = _check_times(t_s)
     _check_ramp(ramp_cycles)
-    divisor = _sin_divisor(swing_profile)
+    divisor = _sin_divisor(swing_profile, family)
     theta = _gait_array(gaits)
     n_gaits, n_times = theta.shape[0], t.shape[0]
     out = np.empty((n_gaits, n_times, N_LEGS, 3))
@@ -197,7 +204,7 @@ def _joint_targets(
         th = theta[g_idx]
         try:
             _rows_ik(th[:, 0], th[:, 1], t[t_idx] * th[:, 2], ramp_cycles, divisor, robot,
-                     frames, t[t_idx], flat[rows[0] : rows[-1] + 1])
+                     frames, t[t_idx], flat[rows[0] : rows[-1] + 1], family)
         except UnreachableFootError as err:
             k = err.sample_index[0]
             sample = (int(g_idx[k]), int(t_idx[k])) if batched else (int(t_idx[k]),)
@@ -220,24 +227,37 @@ def joint_targets_at_phase_rad(
     robot: RobotGeometry = DEFAULT_ROBOT,
     *,
     swing_profile: SwingProfile = "body-cycloid",
+    family: GaitFamily = TRIPOD,
+    next_family: GaitFamily | None = None,
+    next_weight: ArrayLike | None = None,
 ) -> FloatArray:
     """Joint targets (rad), shape (T, 18), from per-sample stride L (m), lift H (m) and gait
     phase (cycles since the gait started): what a phase-carrying oscillator feeds the servos
     when L, H and f change while walking.  No start-up envelope is applied (the oscillator
     ramps L and H itself); ``times_s`` only names the sample in an unreachable-target error.
+
+    With ``next_family`` the foot offsets are blended, (1 - w) family + w next_family with the
+    per-sample weights ``next_weight`` in [0, 1]: a change of family while walking.
     """
     length, height, phase = (np.asarray(a, dtype=np.float64) for a in
                              (length_m, height_m, phase_cycles))
     t = _check_times(times_s)
     if not length.shape == height.shape == phase.shape == t.shape or length.ndim != 1:
         raise ValueError("joint targets: L, H, phase and times must be 1-D of one length")
-    divisor = _sin_divisor(swing_profile)
+    blend: tuple[GaitFamily, FloatArray, float] | None = None
+    if next_family is not None:
+        w = np.asarray(next_weight, dtype=np.float64)
+        if w.shape != t.shape or not np.all((w >= 0) & (w <= 1)):
+            raise ValueError("joint targets: next_weight must be 1-D like the times, in [0, 1]")
+        blend = (next_family, w, _sin_divisor(swing_profile, next_family))
+    divisor = _sin_divisor(swing_profile, family)
     out = np.empty((t.shape[0], N_LEGS, 3))
     frames = _leg_frames(robot)
     for r0 in range(0, t.shape[0], _CHUNK_ROWS):
         sl = slice(r0, min(r0 + _CHUNK_ROWS, t.shape[0]))
+        part = None if blend is None else (blend[0], blend[1][sl], blend[2])
         _rows_ik(length[sl], height[sl], phase[sl], 0.0, divisor, robot, frames, t[sl],
-                 out[sl])
+                 out[sl], family, part)
     return out.reshape(t.shape[0], 3 * N_LEGS)
 
 
@@ -250,13 +270,21 @@ def _leg_frames(robot: RobotGeometry) -> tuple[FloatArray, FloatArray, FloatArra
 def _rows_ik(length_m: FloatArray, height_m: FloatArray, cycles: FloatArray,
              ramp_cycles: float, sin_divisor: float, robot: RobotGeometry,
              frames: tuple[FloatArray, FloatArray, FloatArray],
-             times_s: FloatArray, out: FloatArray) -> None:
+             times_s: FloatArray, out: FloatArray, family: GaitFamily = TRIPOD,
+             blend: tuple[GaitFamily, FloatArray, float] | None = None) -> None:
     """Joint angles of n samples into ``out`` (n, 6, 3): foot offsets, then leg IK.
 
-    Body-frame offsets (dx, 0, dz) are rotated into each leg frame about z.
+    Body-frame offsets (dx, 0, dz) are rotated into each leg frame about z.  ``blend``
+    (family, weights (n,), its sin divisor) mixes in a second family's offsets.
     """
     nominal, cos_az, sin_az = frames
-    dx, dz = _leg_offsets(length_m, height_m, cycles, ramp_cycles, sin_divisor)  # (n, 6)
+    dx, dz = _leg_offsets(length_m, height_m, cycles, ramp_cycles, sin_divisor,
+                          family)  # (n, 6)
+    if blend is not None:
+        to, w, to_divisor = blend
+        dx_to, dz_to = _leg_offsets(length_m, height_m, cycles, ramp_cycles, to_divisor, to)
+        dx = (1.0 - w[:, None]) * dx + w[:, None] * dx_to
+        dz = (1.0 - w[:, None]) * dz + w[:, None] * dz_to
     x = nominal[:, 0] + cos_az * dx
     y = nominal[:, 1] - sin_az * dx
     z = nominal[:, 2] + dz
@@ -268,13 +296,16 @@ def nominal_joint_angles_rad(robot: RobotGeometry = DEFAULT_ROBOT) -> FloatArray
     return body_feet_ik(robot.nominal_feet_body_m(), robot).reshape(3 * N_LEGS)
 
 
-def _sin_divisor(swing_profile: str) -> float:
+def _sin_divisor(swing_profile: str, family: GaitFamily = TRIPOD) -> float:
     try:
-        return _PROFILE_SIN_DIVISOR[swing_profile]
+        divisor = _PROFILE_SIN_DIVISOR[swing_profile]
     except KeyError:
         raise ValueError(
             f"swing_profile: unknown {swing_profile!r}; expected one of {', '.join(SWING_PROFILES)}"
         ) from None
+    if swing_profile == "ground-cycloid" and family.duty_factor != 0.5:
+        return 2.0 * math.pi * family.duty_factor
+    return divisor
 
 
 def _leg_offsets(
@@ -283,27 +314,34 @@ def _leg_offsets(
     cycles: FloatArray,
     ramp_cycles: float,
     sin_divisor: float,
+    family: GaitFamily = TRIPOD,
 ) -> tuple[FloatArray, FloatArray]:
     """Fore-aft offset and lift (m) of every foot, shapes S + (6,).
 
-    Inputs broadcast to one shape S: stride L (m), lift H (m) and cycles t f elapsed.  Both
-    tripods share one progress p in [0, 1) through the current half cycle; tripod {1,3,5}
-    swings while the phase (t f mod 1) is below 0.5, tripod {2,4,6} the rest of the cycle.
+    Inputs broadcast to one shape S: stride L (m), lift H (m) and cycles t f elapsed.  Worked
+    out per support group (last axis), then gathered to the six legs: the group lifting off at
+    phase o swings while (phi - o) mod 1 < 1 - beta.  Swing progress is measured from the
+    lift-off, stance progress from the touch-down phase, so that for the tripod (o = 0, 1/2)
+    every step is exact and the arrays are those of the tripod formulas bit for bit.
     """
-    phase = np.mod(cycles, 1.0)
-    first = phase < 0.5
-    p = 2.0 * phase - np.where(first, 0.0, 1.0)
-    ang = 2.0 * np.pi * p
-    x_swing = length_m * (-0.25 + 0.5 * (p - np.sin(ang) / sin_divisor))
-    x_stance = length_m * (0.25 - 0.5 * p)
-    z_swing = (0.5 * height_m) * (1.0 - np.cos(ang))
+    beta, sigma = family.duty_factor, family.swing_fraction
+    phase = np.mod(cycles, 1.0)[..., None]
+    from_lift = np.mod(phase - family.lift_phases(), 1.0)  # S + (G,)
+    swinging = from_lift < sigma
+    s = from_lift / sigma
+    u = np.mod(phase - family.touchdown_phases(), 1.0) / beta
+    ang = 2.0 * np.pi * s
+    length, height = np.asarray(length_m)[..., None], np.asarray(height_m)[..., None]
+    x_swing = length * (-0.5 * beta + beta * (s - np.sin(ang) / sin_divisor))
+    x_stance = length * (0.5 * beta - beta * u)
+    z_swing = (0.5 * height) * (1.0 - np.cos(ang))
     if ramp_cycles > 0:
-        env = _envelope(cycles, ramp_cycles)
+        env = _envelope(cycles, ramp_cycles)[..., None]
         x_swing, x_stance, z_swing = x_swing * env, x_stance * env, z_swing * env
-    # Per tripod (last axis: {1,3,5}, {2,4,6}), then gathered to the six legs.
-    x = np.stack([np.where(first, x_swing, x_stance), np.where(first, x_stance, x_swing)], -1)
-    z = np.stack([np.where(first, z_swing, 0.0), np.where(first, 0.0, z_swing)], -1)
-    return x[..., _LEG_GROUP], z[..., _LEG_GROUP]
+    x = np.where(swinging, x_swing, x_stance)
+    z = np.where(swinging, z_swing, 0.0)
+    group = family.leg_group()
+    return x[..., group], z[..., group]
 
 
 def _envelope(cycles: FloatArray, ramp_cycles: float) -> FloatArray:
