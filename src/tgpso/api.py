@@ -17,6 +17,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, overload
 
+from tgpso.gait.families import TRIPOD, GaitFamily
+from tgpso.gait.families import gait_family as _named_family
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.files import resolve_terrain
@@ -56,26 +58,43 @@ def _gait(gait: GaitLike) -> GaitParams:
     return gait if isinstance(gait, GaitParams) else GaitParams.from_tuple(gait)
 
 
+def _family_gait(gait: GaitLike, family: GaitFamily) -> tuple[GaitParams, GaitFamily]:
+    """A gait of ``family``: GaitParams, or its named parameter vector (L, H, f[, beta])."""
+    if isinstance(gait, GaitParams):
+        return gait, family
+    return family.from_values([float(v) for v in gait])
+
+
 @overload
 def evaluate(ground: Ground, gaits: GaitParams | tuple[float, ...], *,
-             settings: EvaluatorSettings | None = ..., nthread: int = ...) -> Evaluation: ...
+             settings: EvaluatorSettings | None = ..., nthread: int = ...,
+             gait_family: str | GaitFamily = ...) -> Evaluation: ...
 @overload
 def evaluate(ground: Ground, gaits: list[GaitLike], *,
-             settings: EvaluatorSettings | None = ..., nthread: int = ...) -> list[Evaluation]: ...
+             settings: EvaluatorSettings | None = ..., nthread: int = ...,
+             gait_family: str | GaitFamily = ...) -> list[Evaluation]: ...
 def evaluate(ground: Any = _UNSET, gaits: Any = _UNSET, *,
              settings: EvaluatorSettings | None = None, nthread: int = 1,
-             terrain: Any = _UNSET) -> Any:
+             gait_family: str | GaitFamily = TRIPOD, terrain: Any = _UNSET) -> Any:
     """Evaluate one gait (``GaitParams`` or an (L m, H m, f Hz) tuple) or a list of them on a
-    ground (a preset name, a .toml file or a ground model); same numbers as
-    ``tgpso evaluate``.  ``terrain=`` is the ground's old keyword (deprecated)."""
+    ground (a preset name, a .toml file or a ground model), walked in ``gait_family`` (a
+    name of ``tgpso.gait.FAMILIES`` or a ``GaitFamily``; a family with a range of duty factors
+    also takes (L, H, f, beta)); same numbers as ``tgpso evaluate --gait-family``.
+    ``terrain=`` is the ground's old keyword (deprecated)."""
     model = _ground(ground, terrain, "evaluate")
     if gaits is _UNSET:
         raise TypeError("evaluate() missing its gaits")
+    family = (gait_family if isinstance(gait_family, GaitFamily)
+              else _named_family(gait_family))
     one = isinstance(gaits, (GaitParams, tuple))
-    batch = [_gait(gaits)] if one else [_gait(g) for g in gaits]
-    with Evaluator(model, settings, nthread=nthread) as ev:
-        results = ev.evaluate(batch)
-    return results[0] if one else results
+    batch = [_family_gait(g, family) for g in ([gaits] if one else gaits)]
+    results: dict[int, Evaluation] = {}
+    for fam in dict.fromkeys(f for _, f in batch):  # one evaluator per duty factor asked for
+        index = [k for k, (_, f) in enumerate(batch) if f == fam]
+        with Evaluator(model, settings, nthread=nthread, family=fam) as ev:
+            results.update(zip(index, ev.evaluate([batch[k][0] for k in index]), strict=True))
+    ordered = [results[k] for k in range(len(batch))]
+    return ordered[0] if one else ordered
 
 
 @dataclass(frozen=True)

@@ -1,11 +1,22 @@
-"""`tgpso evaluate --terrain NAME|FILE.toml --gait L,H,f [--json]`: one gait on one terrain."""
+"""`tgpso evaluate --terrain NAME|FILE.toml [--gait-family F] --gait L,H,f[,beta] [--json]`: one
+gait of one family on one terrain."""
 
 from __future__ import annotations
 
 import argparse
 import math
+from typing import Any
 
-from tgpso.cli.common import add_sim_options, dumps, evaluator_settings, parse_gait, terrain_arg
+from tgpso.cli.common import (
+    UsageError,
+    add_sim_options,
+    dumps,
+    evaluator_settings,
+    parse_floats,
+    parse_gait,
+    terrain_arg,
+)
+from tgpso.gait.families import FAMILY_NAMES, TRIPOD, GaitFamily, gait_family
 from tgpso.provenance import versions
 from tgpso.tasks import Evaluation, Evaluator
 
@@ -38,20 +49,40 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--terrain", required=True, type=terrain_arg,
                    help="preset name (see `tgpso terrains`) or a terrain .toml file")
     p.add_argument("--gait", required=True, metavar="L,H,f",
-                   help="step length (m), step height (m), step frequency (Hz)")
+                   help="step length (m), step height (m), step frequency (Hz); a family with "
+                   "a range of duty factors (ripple) may add its duty factor: L,H,f,beta")
+    p.add_argument("--gait-family", default="tripod", metavar="F",
+                   help=f"gait family: {', '.join(FAMILY_NAMES)} (default tripod)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_sim_options(p)
     p.set_defaults(handler=run)
 
 
+def parse_family_gait(text: str, family_name: str, flag: str = "--gait") -> tuple[Any, GaitFamily]:
+    """``--gait-family`` and ``--gait`` -> (GaitParams, GaitFamily at its duty factor), or a
+    one-line UsageError naming the flag."""
+    try:
+        family = gait_family(family_name)
+    except ValueError as exc:
+        raise UsageError(f"--gait-family: {str(exc).removeprefix('gait family: ')}") from None
+    if family.duty_factor_bounds is None or text.count(",") != 3:
+        return parse_gait(text, flag), family
+    values = parse_floats(text, 4, f"{flag} L,H,f,beta")
+    try:
+        return family.from_values(values)
+    except ValueError as exc:
+        raise UsageError(f"{flag}: {str(exc).removeprefix('gait: ')}") from None
+
+
 def run(args: argparse.Namespace) -> int:
-    gait = parse_gait(args.gait)
+    gait, family = parse_family_gait(args.gait, args.gait_family)
     settings = evaluator_settings(args)
-    with Evaluator(args.terrain, settings, nthread=1) as evaluator:
+    with Evaluator(args.terrain, settings, nthread=1, family=family) as evaluator:
         result = evaluator.evaluate_one(gait)
     record = result.to_dict()
     if args.json:
         record.update(result.surface_dict())
+        record["gait_family"] = family.name
         record["thresholds"] = {"sand_m": settings.thresholds.sand_m,
                                 "clay_m": settings.thresholds.clay_m,
                                 "source": settings.thresholds.source}
@@ -88,11 +119,12 @@ def format_table(result: Evaluation, surface: bool = False) -> str:
         r |= result.surface_dict()
         rows = (*_TABLE_ROWS[:2], *_SURFACE_ROWS[:3], *_TABLE_ROWS[2:], *_SURFACE_ROWS[3:])
     g = result.gait
+    family = "" if result.family == TRIPOD else (
+        f" ({result.family.name}, duty factor {result.family.duty_factor:.3g})")
     lines = [
         f"terrain {r['terrain']} (detected: {r['detected_terrain']})   "
-        f"gait L={g.step_length_m:g} m H={g.step_height_m:g} m f={g.step_frequency_hz:g} Hz   "
-        "ideal speed L f = "
-        f"{g.ideal_speed_mps:.3f} m/s",
+        f"gait L={g.step_length_m:g} m H={g.step_height_m:g} m f={g.step_frequency_hz:g} Hz"
+        f"{family}   ideal speed L f = {g.ideal_speed_mps:.3f} m/s",
         f"window {r['window_start_s']:.2f}-{r['window_stop_s']:.2f} s of walking",
     ]
     for key, label, fmt in rows:

@@ -79,7 +79,9 @@ def normalised_support_margin(foot_xy_m: np.ndarray, stance: np.ndarray, com_xy_
                               scale_m: float) -> float:
     """Time-averaged support margin D, each sample divided by scale_m and clipped to [0, 1].
 
-    scale_m is the inradius of the nominal tripod triangle (``RobotGeometry.tripod_inradius_m``).
+    scale_m is the gait family's support scale (``GaitFamily.support_scale_m``): for the tripod
+    the inradius of its nominal triangle (``RobotGeometry.tripod_inradius_m``), for any family
+    the smallest margin of the body centre in the nominal polygon of its stance sets.
     """
     if scale_m <= 0:
         raise ValueError("metrics: support margin scale must be positive")

@@ -11,6 +11,9 @@ The touch-down sample of a stance phase (the paper's "first ground contact") is 
 from the threshold crossing to the first sample of the uninterrupted run of force above
 ``touch_n`` that contains it, never earlier than the preceding swing's start: the threshold
 is crossed only after the foot has already pressed into the ground by about threshold / kp.
+
+Nothing here assumes a gait family: each foot's stance is read from its own force, against a
+share of the robot's weight that does not depend on how many feet stand (m g / 6).
 """
 
 from __future__ import annotations

@@ -68,7 +68,8 @@ class Metrics:
     com_z_range_m: float
     """Peak-to-peak COM height (m)."""
     support_margin: float
-    """D: time-averaged support-polygon margin / tripod inradius, each sample in [0, 1]."""
+    """D: time-averaged support-polygon margin / the gait family's support scale (the tripod
+    inradius for the tripod), each sample in [0, 1]."""
     force_balance_cv: float
     """eps/mu: time-averaged std/mean of the stance feet's normal forces (inf: no stance)."""
     energy_j: float
@@ -84,7 +85,8 @@ class Metrics:
     min_body_clearance_m: float
     """Lowest height of the body box's lowest corner above z = 0 (m)."""
     duty_factor: float
-    """Fraction of foot-samples in stance (the tripod gait's nominal value is 0.5)."""
+    """Fraction of foot-samples in stance (nominal: the gait family's duty factor, 0.5 for the
+    tripod)."""
     stance_onsets: int
     """Stance phases starting inside the window, summed over the feet."""
 
@@ -95,11 +97,15 @@ class Metrics:
 
 def compute_metrics(signals: Signals, window: tuple[float, float],
                     robot: RobotGeometry = DEFAULT_ROBOT,
-                    settings: MetricsSettings = DEFAULT_SETTINGS) -> Metrics:
+                    settings: MetricsSettings = DEFAULT_SETTINGS, *,
+                    support_scale_m: float | None = None) -> Metrics:
     """Metrics of the samples with start_s <= t < stop_s, window = (start_s, stop_s) (s).
 
     Stance phases and touch-downs are found on the full record (hysteresis and touch-down
     heights need the history before the window); everything is averaged inside the window.
+    Stance is read per foot from its own force, so it holds for any gait family; the support
+    margin is divided by ``support_scale_m`` (m; the gait family's
+    ``GaitFamily.support_scale_m``), by default the tripod inradius.
     """
     sl = window_slice(signals.time_s, window)
     weight_n = signals.weight_n(robot.total_mass_kg)
@@ -126,7 +132,8 @@ def compute_metrics(signals: Signals, window: tuple[float, float],
         com_z_std_m=posture.com_z_std_m(com, w.body_ground_height_m),
         com_z_range_m=posture.com_z_range_m(com, w.body_ground_height_m),
         support_margin=stability.normalised_support_margin(
-            feet_xy, stance, com[:, :2], robot.tripod_inradius_m()),
+            feet_xy, stance, com[:, :2],
+            robot.tripod_inradius_m() if support_scale_m is None else support_scale_m),
         force_balance_cv=stability.force_balance_cv(balance_force[sl], stance),
         energy_j=work_j,
         cot=energy.cost_of_transport(work_j, robot.total_mass_kg, distance_m,

@@ -17,6 +17,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.kinematics import UnreachableFootError
 from tgpso.gait.params import GaitParams
 from tgpso.gait.trajectory import joint_targets_rad, nominal_joint_angles_rad
@@ -32,7 +33,8 @@ __all__ = ["Evaluator"]
 class Evaluator:
     """Evaluates batches of gaits on one terrain with ``nthread`` rollout threads.
 
-    ``recording=Recording(qpos=True)`` keeps each evaluation's qpos trace (for rendering).
+    ``recording=Recording(qpos=True)`` keeps each evaluation's qpos trace (for rendering);
+    every gait is walked in ``family`` (at its duty factor; default the tripod).
     """
 
     def __init__(
@@ -42,8 +44,10 @@ class Evaluator:
         robot: RobotGeometry = DEFAULT_ROBOT,
         nthread: int = 1,
         recording: Recording | None = None,
+        family: GaitFamily = TRIPOD,
     ) -> None:
         self.settings = settings or EvaluatorSettings()
+        self.family = family
         self.robot = robot
         self.terrain = terrain
         self.nthread = nthread
@@ -76,7 +80,7 @@ class Evaluator:
         time_s = np.arange(n) * self.dt_s
         try:
             return (joint_targets_rad(gait, time_s, self.robot, float(s.protocol.ramp_cycles),
-                                      swing_profile=s.swing_profile), None)
+                                      swing_profile=s.swing_profile, family=self.family), None)
         except UnreachableFootError as exc:
             return np.broadcast_to(nominal_joint_angles_rad(self.robot), (n, 18)).copy(), (
                 f"unreachable: {exc}")
@@ -95,19 +99,20 @@ class Evaluator:
             return []
         s = self.settings
         if self.sim.settle_failure:
-            return [score(g, self.terrain, None, self.sim.settle_failure, s, self.robot)
-                    for g in gaits]
+            return [score(g, self.terrain, None, self.sim.settle_failure, s, self.robot,
+                          family=self.family) for g in gaits]
 
         def one(b: int) -> Evaluation:
             gait = gaits[b]
             ctrl, error = self.control(gait)
             trace = self.sim.trace(self.sim.open_loop_one(ctrl), 0, error)
-            result = score(gait, self.terrain, trace.signals, trace.failure, s, self.robot)
+            result = score(gait, self.terrain, trace.signals, trace.failure, s, self.robot,
+                           family=self.family)
             if trace.qpos is None:
                 return result
             return Evaluation(result.gait, result.terrain, result.detected_terrain,
                               result.metrics, result.reward, result.window_s, trace.qpos,
-                              result.incline)
+                              result.incline, result.family)
 
         # Longest first (stable on ties) so that the threads finish together.
         order = sorted(range(len(gaits)), key=lambda b: -self.n_steps(gaits[b]))

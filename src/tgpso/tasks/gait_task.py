@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.metrics.constraints import (
@@ -92,6 +93,9 @@ class Evaluation:
     incline: InclineMetrics | None = field(default=None, repr=False, compare=False)
     """Progress along the path, the potential-energy term, pitch and roll, fell / stuck
     (``tgpso.metrics.incline``): reported beside the record, not in it (None: not measured)."""
+    family: GaitFamily = TRIPOD
+    """The gait family walked (at its duty factor); with ``gait``, the named parameter vector
+    ``family.named_parameters(gait)``."""
 
     @property
     def outcome(self) -> str:
@@ -127,15 +131,18 @@ class Evaluation:
 
 
 def score(gait: GaitParams, ground: GroundModel, signals: Signals | None, reason: str | None,
-          settings: EvaluatorSettings, robot: RobotGeometry = DEFAULT_ROBOT) -> Evaluation:
-    """Score one rollout of ``gait`` on ``ground`` (``reason``: why it failed, or None)."""
+          settings: EvaluatorSettings, robot: RobotGeometry = DEFAULT_ROBOT, *,
+          family: GaitFamily = TRIPOD) -> Evaluation:
+    """Score one rollout of ``gait`` walked in ``family`` on ``ground`` (``reason``: why it
+    failed, or None)."""
     s = settings
     window = s.protocol.window_s(gait)
     if reason or signals is None:
         reason = reason or "no signals"
         return Evaluation(gait, ground.name, None, None,
-                          failed_reward(reason, None, (), s.reward), window)
-    metrics = compute_metrics(signals, window, robot, s.metrics)
+                          failed_reward(reason, None, (), s.reward), window, family=family)
+    metrics = compute_metrics(signals, window, robot, s.metrics,
+                              support_scale_m=family.support_scale_m(robot))
     violations = violated_constraints(metrics, s.limits, robot)
     detected = classify(metrics.sinkage_m, s.thresholds)
     weights = weights_for(detected if s.weights_from == "detected" else _true_class(ground))
@@ -149,7 +156,8 @@ def score(gait: GaitParams, ground: GroundModel, signals: Signals | None, reason
     incline = incline_metrics(signals.select(window_slice(signals.time_s, window)),
                               metrics.energy_j, robot.total_mass_kg, gait.period_s,
                               metrics.min_body_clearance_m, s.metrics.min_distance_m)
-    return Evaluation(gait, ground.name, detected, metrics, reward, window, incline=incline)
+    return Evaluation(gait, ground.name, detected, metrics, reward, window, incline=incline,
+                      family=family)
 
 
 def _true_class(ground: GroundModel) -> str:
