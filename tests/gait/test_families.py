@@ -193,3 +193,14 @@ def test_a_request_during_a_family_blend_waits_for_its_end() -> None:
     assert osc.family == WAVE and osc.gait == MID
     osc.next_cycle()
     assert osc.family == TRIPOD and osc.gait == GaitParams(0.1, 0.05, 1.0)
+
+
+def test_the_gait_parameters_are_the_fields_of_gait_params() -> None:
+    import dataclasses
+
+    from tgpso.gait.families import GAIT_PARAMETERS
+    from tgpso.gait.params import BOUNDS
+
+    assert tuple(p.name for p in GAIT_PARAMETERS) == tuple(
+        f.name for f in dataclasses.fields(GaitParams))
+    assert tuple(p.bounds for p in GAIT_PARAMETERS) == BOUNDS
