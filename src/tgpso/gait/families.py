@@ -31,6 +31,7 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -190,14 +191,7 @@ class GaitFamily:
 
     def stance_sets(self) -> tuple[tuple[int, ...], ...]:
         """Every distinct set of legs in stance over a cycle, in order of first appearance."""
-        marks = np.sort(np.concatenate([self.lift_phases(), self.touchdown_phases(), [0, 1]]))
-        mids = 0.5 * (marks[:-1] + marks[1:])[np.diff(marks) > _TOL]
-        out: list[tuple[int, ...]] = []
-        for row in ~self.swinging(mids):
-            legs = tuple(int(i) for i in np.flatnonzero(row))
-            if legs not in out:
-                out.append(legs)
-        return tuple(out)
+        return _stance_sets(self)
 
     def support_scale_m(self, robot: RobotGeometry) -> float:
         """The support margin's normalisation (m): the smallest margin of the body centre in
@@ -210,6 +204,19 @@ class GaitFamily:
         if set(sets) == set(TRIPOD_GROUPS):
             return robot.tripod_inradius_m()
         return min(robot.nominal_support_margin_m(legs) for legs in sets)
+
+
+@lru_cache(maxsize=64)
+def _stance_sets(family: GaitFamily) -> tuple[tuple[int, ...], ...]:
+    """The body of ``GaitFamily.stance_sets``, cached per family."""
+    marks = np.sort(np.concatenate([family.lift_phases(), family.touchdown_phases(), [0, 1]]))
+    mids = 0.5 * (marks[:-1] + marks[1:])[np.diff(marks) > _TOL]
+    out: list[tuple[int, ...]] = []
+    for row in ~family.swinging(mids):
+        legs = tuple(int(i) for i in np.flatnonzero(row))
+        if legs not in out:
+            out.append(legs)
+    return tuple(out)
 
 
 _THIRD, _SIXTH = 1.0 / 3.0, 1.0 / 6.0
