@@ -146,6 +146,7 @@ def test_the_tripod_json_gains_only_the_family_field(capsys: pytest.CaptureFixtu
     (["--gait-family", "pentapod"], "--gait-family: unknown 'pentapod'; expected one of"),
     (["--gait-family", "ripple", "--gait", "0.15,0.08,1,0.5"], "outside the allowed range"),
     (["--gait-family", "wave", "--gait", "0.15,0.08,1,0.8"], "expected 3 comma-separated"),
+    (["--gait-family", "ripple", "--gait", "0.15,0.08,1,0.7,2"], "takes 3 or 4"),
 ])
 def test_bad_families_and_parameters_are_one_line_errors(
         argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:

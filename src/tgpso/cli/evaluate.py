@@ -65,8 +65,11 @@ def parse_family_gait(text: str, family_name: str, flag: str = "--gait") -> tupl
         family = gait_family(family_name)
     except ValueError as exc:
         raise UsageError(f"--gait-family: {str(exc).removeprefix('gait family: ')}") from None
-    if family.duty_factor_bounds is None or text.count(",") != 3:
+    if family.duty_factor_bounds is None or text.count(",") == 2:
         return parse_gait(text, flag), family
+    if text.count(",") != 3:
+        raise UsageError(f"{flag} L,H,f[,beta]: the {family.name} gait takes 3 or 4 "
+                         f"comma-separated numbers, got {text!r}")
     values = parse_floats(text, 4, f"{flag} L,H,f,beta")
     try:
         return family.from_values(values)
