@@ -22,7 +22,7 @@ from tgpso.metrics.window import window_slice
 from tgpso.robot import DEFAULT_ROBOT
 from tgpso.signals import Signals
 from tgpso.sim.diagnostics import walk_warnings
-from tgpso.tasks import EVALUATION_COLUMNS, Evaluation, Evaluator
+from tgpso.tasks import EVALUATION_COLUMNS, Evaluation, Evaluator, record_columns
 
 MID = GaitParams(0.15, 0.08, 1.0)
 """A gait in the middle of the box."""
@@ -118,6 +118,9 @@ def test_records_carry_the_family_and_its_named_parameters(rock: dict[str, Walk]
     wave = rock["wave"].evaluation.to_dict()
     assert wave["gait_family"] == "wave" and DUTY_PARAMETER not in wave
     assert set(wave) == set(EVALUATION_COLUMNS) | {"gait_family"}
+    assert tuple(wave) == record_columns(rock["wave"].family)
+    assert record_columns(RIPPLE)[2:7] == ("gait_family", "step_length_m", "step_height_m",
+                                           "step_frequency_hz", DUTY_PARAMETER)
     ripple = evaluate("rock", (0.15, 0.08, 1.0, 0.7), gait_family="ripple")
     record = ripple.to_dict()
     assert record["gait_family"] == "ripple" and record[DUTY_PARAMETER] == 0.7
