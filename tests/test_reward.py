@@ -11,6 +11,7 @@ from tgpso.reward import (
     RewardConstants,
     ViolationPolicy,
     compute_reward,
+    constraint_excess,
     efficiency_score,
     failed_reward,
     fitness_from_reward,
@@ -104,6 +105,54 @@ def test_penalty_policies() -> None:
     assert ignore.reward == pytest.approx(raw) and ignore.violations == ("body_contact",)
 
 
+def test_constraint_excess_is_relative_to_each_limit() -> None:
+    from tgpso.metrics.constraints import ConstraintLimits, violated_constraints
+
+    limits = ConstraintLimits(max_torque_nm=400.0)
+    m = metrics(max_joint_torque_nm=440.0, com_z_range_m=0.025, max_sinkage_m=0.5)
+    excess = constraint_excess(m, limits)
+    assert excess == pytest.approx({"joint_torque": 0.1, "com_fluctuation": -0.5,
+                                    "sinkage": 0.0})
+    # a constraint is violated exactly where its excess is >= 0 (torque: > 0)
+    assert violated_constraints(m, limits) == ("joint_torque", "sinkage")
+    std = constraint_excess(metrics(com_z_std_m=0.06),
+                            ConstraintLimits(com_fluctuation_measure="std"))
+    assert std["com_fluctuation"] == pytest.approx(0.2)
+
+
+def test_ramp_penalty_starts_at_zero_at_the_limit() -> None:
+    from tgpso.metrics.constraints import ConstraintLimits, violated_constraints
+
+    limits, w = ConstraintLimits(max_torque_nm=400.0), weights_for("rock")
+    ramp = ViolationPolicy("ramp", 0.5, ramp_width=0.1)
+
+    def reward(torque_nm: float, policy: ViolationPolicy) -> float:
+        m = metrics(max_joint_torque_nm=torque_nm)
+        return compute_reward(m, w, violated_constraints(m, limits), policy=policy,
+                              excess=constraint_excess(m, limits)).reward
+
+    raw = reward(399.0, ramp)
+    assert reward(400.0, ramp) == raw  # at the limit: not violated, no penalty
+    # just past the limit the step policy takes 0.5 off, the ramp a share of it
+    assert reward(401.0, ViolationPolicy()) == pytest.approx(raw - 0.5)
+    assert reward(401.0, ramp) == pytest.approx(raw - 0.5 * 0.0025 / 0.1)
+    assert reward(420.0, ramp) == pytest.approx(raw - 0.25)
+    assert reward(480.0, ramp) == pytest.approx(raw - 0.5)  # capped past the width
+    # two violations add; a violation without an excess (body contact) costs it whole
+    m = metrics(max_joint_torque_nm=420.0, max_sinkage_m=0.55)
+    two = compute_reward(m, w, ("joint_torque", "sinkage"), policy=ramp,
+                         excess=constraint_excess(m, limits))
+    assert two.penalty == pytest.approx(min(two.raw_reward, 0.25 + 0.5))
+    body = compute_reward(m, w, ("body_contact",), policy=ramp,
+                          excess=constraint_excess(m, limits))
+    assert body.penalty == pytest.approx(min(body.raw_reward, 0.5))
+    with pytest.raises(ValueError, match="excess"):
+        compute_reward(m, w, ("joint_torque",), policy=ramp)
+    # the other policies do not read the excess
+    step = compute_reward(m, w, ("joint_torque",), excess=constraint_excess(m, limits))
+    assert step.penalty == compute_reward(m, w, ("joint_torque",)).penalty
+
+
 def test_failed_evaluation() -> None:
     result = failed_reward("NaN in the state at t = 1.234 s")
     assert result.failed and result.reward == 0.0 and result.fitness == 1.0
@@ -135,3 +184,6 @@ def test_policy_validated() -> None:
         ViolationPolicy("double")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="penalty"):
         ViolationPolicy("subtract", -0.1)
+    for width in (0.0, -1.0, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="ramp_width"):
+            ViolationPolicy("ramp", 0.5, ramp_width=width)

@@ -14,10 +14,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
+from tgpso.metrics.constraints import (
+    COM_FLUCTUATION,
+    DEFAULT_LIMITS,
+    JOINT_TORQUE,
+    SINKAGE,
+    ConstraintLimits,
+)
 from tgpso.metrics.summary import Metrics
+from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.terrain.weights import ObjectiveWeights
 
 _SUM_TOL = 1e-9
@@ -78,31 +87,69 @@ class ViolationPolicy:
     """How constraint violations lower the reward (a configuration choice, SPEC section 5).
 
     "subtract": reward = max(0, raw - penalty_per_violation x number of violations);
-    "zero": any violation sets the reward to 0; "ignore": violations are only recorded.
+    "zero": any violation sets the reward to 0; "ignore": violations are only recorded;
+    "ramp" (opt-in): each violated constraint costs penalty_per_violation x
+    min(1, excess / ramp_width), its relative excess over its limit (``constraint_excess``)
+    over ``ramp_width``, so the penalty starts at 0 at the limit instead of jumping there.
     The default 0.5 per violation puts a violating gait below nearly every valid walking gait
-    while keeping a gradient towards fewer violations.
+    while keeping a gradient towards fewer violations.  Its step at the limit turns a peak that
+    the time step moves across the limit (the largest joint torque, itself a transient) into
+    a 0.5 change of reward (docs/timestep-convergence.md: constraint flips); "ramp" bounds
+    that change by penalty_per_violation x (change of the excess) / ramp_width.
     """
 
-    mode: Literal["subtract", "zero", "ignore"] = "subtract"
+    mode: Literal["subtract", "zero", "ignore", "ramp"] = "subtract"
     penalty_per_violation: float = 0.5
+    ramp_width: float = 0.1
+    """"ramp" only: the relative excess over a limit (0.1: 10 % past it) at which a violation
+    costs the whole penalty_per_violation."""
 
     def __post_init__(self) -> None:
-        if self.mode not in ("subtract", "zero", "ignore"):
-            raise ValueError(f"violation policy: mode must be subtract, zero or ignore, "
+        if self.mode not in ("subtract", "zero", "ignore", "ramp"):
+            raise ValueError(f"violation policy: mode must be subtract, zero, ignore or ramp, "
                              f"got {self.mode!r}")
         if not self.penalty_per_violation >= 0:
             raise ValueError("violation policy: penalty_per_violation must be >= 0")
+        if not (isinstance(self.ramp_width, (int, float)) and math.isfinite(self.ramp_width)
+                and self.ramp_width > 0):
+            raise ValueError("violation policy: ramp_width must be a finite number > 0")
 
-    def penalty(self, raw_reward: float, n_violations: int) -> float:
-        """The amount taken off ``raw_reward``; never more than the reward itself."""
+    def penalty(self, raw_reward: float, n_violations: int,
+                excess: Sequence[float] | None = None) -> float:
+        """The amount taken off ``raw_reward``; never more than the reward itself.
+
+        ``excess``: under "ramp", the relative excess of each violated constraint over its
+        limit (``constraint_excess``; required there, ignored by the other modes)."""
         if n_violations == 0 or self.mode == "ignore":
             return 0.0
         if self.mode == "zero":
             return raw_reward
+        if self.mode == "ramp":
+            if excess is None or len(excess) != n_violations:
+                raise ValueError("violation policy: ramp needs the excess of every violation")
+            share = sum(1.0 if math.isnan(e) else min(max(e / self.ramp_width, 0.0), 1.0)
+                        for e in excess)
+            return min(raw_reward, self.penalty_per_violation * share)
         return min(raw_reward, self.penalty_per_violation * n_violations)
 
 
 DEFAULT_POLICY = ViolationPolicy()
+
+
+def constraint_excess(metrics: Metrics, limits: ConstraintLimits = DEFAULT_LIMITS,
+                      robot: RobotGeometry = DEFAULT_ROBOT) -> dict[str, float]:
+    """Relative excess (value - limit) / limit of each penalised constraint's measure over
+    its limit (negative inside it; NaN for a NaN metric): what the "ramp" policy scales its
+    penalty by.  The body-contact constraint is not here: touching the ground fails the
+    evaluation instead of being penalised."""
+    fluctuation_m = (metrics.com_z_range_m if limits.com_fluctuation_measure == "range"
+                     else metrics.com_z_std_m)
+    pairs = {
+        COM_FLUCTUATION: (fluctuation_m, limits.com_fluctuation_m),
+        JOINT_TORQUE: (metrics.max_joint_torque_nm, limits.torque_limit_nm(robot)),
+        SINKAGE: (metrics.max_sinkage_m, limits.max_sinkage_m),
+    }
+    return {name: (value - limit) / limit for name, (value, limit) in pairs.items()}
 
 
 @dataclass(frozen=True)
@@ -180,15 +227,24 @@ def fitness_from_reward(reward: float, alpha: float = DEFAULT_CONSTANTS.alpha) -
 
 def compute_reward(metrics: Metrics, weights: ObjectiveWeights, violations: tuple[str, ...] = (),
                    constants: RewardConstants = DEFAULT_CONSTANTS,
-                   policy: ViolationPolicy = DEFAULT_POLICY) -> RewardResult:
-    """Reward and fitness of measured metrics under terrain weights and recorded violations."""
+                   policy: ViolationPolicy = DEFAULT_POLICY,
+                   excess: Mapping[str, float] | None = None) -> RewardResult:
+    """Reward and fitness of measured metrics under terrain weights and recorded violations.
+
+    ``excess``: constraint name -> relative excess over its limit (``constraint_excess``),
+    which the "ramp" policy needs (a violation missing from it costs the whole penalty);
+    the other policies ignore it."""
     speed = speed_score(metrics.speed_mps, constants)
     sigma_term, balance, stability = stability_terms(
         metrics.com_z_std_m, metrics.support_margin, metrics.force_balance_cv, constants)
     efficiency = efficiency_score(metrics.cot, constants)
     raw = _clip01(weights.speed * speed + weights.stability * stability
                   + weights.efficiency * efficiency)
-    penalty = policy.penalty(raw, len(violations))
+    if policy.mode == "ramp" and excess is None:
+        raise ValueError("reward: the ramp violation policy needs the constraints' excess "
+                         "(constraint_excess)")
+    over = None if excess is None else [excess.get(v, math.nan) for v in violations]
+    penalty = policy.penalty(raw, len(violations), over)
     reward = max(raw - penalty, 0.0)
     return RewardResult(
         speed_score=speed,
