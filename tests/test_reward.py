@@ -8,6 +8,7 @@ import pytest
 
 from tgpso.metrics import Metrics
 from tgpso.reward import (
+    RAMP_WIDTH,
     RewardConstants,
     ViolationPolicy,
     compute_reward,
@@ -124,7 +125,8 @@ def test_ramp_penalty_starts_at_zero_at_the_limit() -> None:
     from tgpso.metrics.constraints import ConstraintLimits, violated_constraints
 
     limits, w = ConstraintLimits(max_torque_nm=400.0), weights_for("rock")
-    ramp = ViolationPolicy("ramp", 0.5, ramp_width=0.1)
+    ramp = ViolationPolicy("ramp", 0.5)
+    assert RAMP_WIDTH == 0.1  # the cases below are worked out for it
 
     def reward(torque_nm: float, policy: ViolationPolicy) -> float:
         m = metrics(max_joint_torque_nm=torque_nm)
@@ -184,6 +186,13 @@ def test_policy_validated() -> None:
         ViolationPolicy("double")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="penalty"):
         ViolationPolicy("subtract", -0.1)
-    for width in (0.0, -1.0, float("inf"), float("nan")):
-        with pytest.raises(ValueError, match="ramp_width"):
-            ViolationPolicy("ramp", 0.5, ramp_width=width)
+    with pytest.raises(ValueError, match="penalty"):
+        ViolationPolicy("ramp", -0.1)
+
+
+def test_the_default_policy_record_is_unchanged() -> None:
+    # results files record the policy: a new field would make every earlier record differ
+    import dataclasses
+
+    assert dataclasses.asdict(ViolationPolicy()) == {"mode": "subtract",
+                                                     "penalty_per_violation": 0.5}

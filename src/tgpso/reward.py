@@ -82,6 +82,13 @@ class RewardConstants:
 DEFAULT_CONSTANTS = RewardConstants()
 
 
+RAMP_WIDTH = 0.1
+"""The "ramp" policy's relative excess over a limit (0.1: 10 % past it) at which a violation
+costs the whole penalty_per_violation.  A constant, not a field of ``ViolationPolicy``: the
+policy is recorded with every result, and a new field would make every results file written
+before it differ from today's settings (resumes and reference checks compare the records)."""
+
+
 @dataclass(frozen=True)
 class ViolationPolicy:
     """How constraint violations lower the reward (a configuration choice, SPEC section 5).
@@ -89,20 +96,17 @@ class ViolationPolicy:
     "subtract": reward = max(0, raw - penalty_per_violation x number of violations);
     "zero": any violation sets the reward to 0; "ignore": violations are only recorded;
     "ramp" (opt-in): each violated constraint costs penalty_per_violation x
-    min(1, excess / ramp_width), its relative excess over its limit (``constraint_excess``)
-    over ``ramp_width``, so the penalty starts at 0 at the limit instead of jumping there.
+    min(1, excess / RAMP_WIDTH), its relative excess over its limit (``constraint_excess``)
+    over ``RAMP_WIDTH``, so the penalty starts at 0 at the limit instead of jumping there.
     The default 0.5 per violation puts a violating gait below nearly every valid walking gait
     while keeping a gradient towards fewer violations.  Its step at the limit turns a peak that
     the time step moves across the limit (the largest joint torque, itself a transient) into
     a 0.5 change of reward (docs/timestep-convergence.md: constraint flips); "ramp" bounds
-    that change by penalty_per_violation x (change of the excess) / ramp_width.
+    that change by penalty_per_violation x (change of the excess) / RAMP_WIDTH.
     """
 
     mode: Literal["subtract", "zero", "ignore", "ramp"] = "subtract"
     penalty_per_violation: float = 0.5
-    ramp_width: float = 0.1
-    """"ramp" only: the relative excess over a limit (0.1: 10 % past it) at which a violation
-    costs the whole penalty_per_violation."""
 
     def __post_init__(self) -> None:
         if self.mode not in ("subtract", "zero", "ignore", "ramp"):
@@ -110,9 +114,6 @@ class ViolationPolicy:
                              f"got {self.mode!r}")
         if not self.penalty_per_violation >= 0:
             raise ValueError("violation policy: penalty_per_violation must be >= 0")
-        if not (isinstance(self.ramp_width, (int, float)) and math.isfinite(self.ramp_width)
-                and self.ramp_width > 0):
-            raise ValueError("violation policy: ramp_width must be a finite number > 0")
 
     def penalty(self, raw_reward: float, n_violations: int,
                 excess: Sequence[float] | None = None) -> float:
@@ -127,7 +128,7 @@ class ViolationPolicy:
         if self.mode == "ramp":
             if excess is None or len(excess) != n_violations:
                 raise ValueError("violation policy: ramp needs the excess of every violation")
-            share = sum(1.0 if math.isnan(e) else min(max(e / self.ramp_width, 0.0), 1.0)
+            share = sum(1.0 if math.isnan(e) else min(max(e / RAMP_WIDTH, 0.0), 1.0)
                         for e in excess)
             return min(raw_reward, self.penalty_per_violation * share)
         return min(raw_reward, self.penalty_per_violation * n_violations)
