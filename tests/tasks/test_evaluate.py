@@ -92,3 +92,26 @@ def test_frozen_calibration_matches_a_fresh_measurement() -> None:
     fresh = reference_sinkage_m()
     for name, frozen in MEASURED_REFERENCE_SINKAGE_M.items():
         assert fresh[name] == pytest.approx(frozen, rel=0.01)
+
+
+def test_the_ramp_policy_reaches_the_evaluator_and_charges_part_of_the_penalty() -> None:
+    from tgpso.metrics.constraints import ConstraintLimits
+    from tgpso.reward import ViolationPolicy
+    from tgpso.tasks import EvaluatorSettings
+
+    with Evaluator(resolve_terrain("rock")) as plain:
+        peak = plain.evaluate_one(FIXED_GAIT).metrics
+    assert peak is not None
+    # a torque limit 5 % below the gait's peak: violated by a relative excess of 0.05/0.95,
+    # half the ramp width, so the ramp charges about half of the 0.5 the step charges
+    limits = ConstraintLimits(max_torque_nm=0.95 * peak.max_joint_torque_nm)
+    results = {}
+    for mode in ("subtract", "ramp", "ignore"):
+        settings = EvaluatorSettings(limits=limits, policy=ViolationPolicy(mode))
+        with Evaluator(resolve_terrain("rock"), settings) as ev:
+            results[mode] = ev.evaluate_one(FIXED_GAIT).reward
+    assert "joint_torque" in results["ramp"].violations
+    raw = results["ignore"].reward
+    assert results["subtract"].reward == pytest.approx(raw - 0.5)
+    excess = 0.05 / 0.95
+    assert results["ramp"].reward == pytest.approx(raw - 0.5 * excess / 0.1, abs=1e-9)

@@ -34,6 +34,7 @@ from tgpso.reward import (
     RewardResult,
     ViolationPolicy,
     compute_reward,
+    constraint_excess,
     failed_reward,
 )
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
@@ -152,7 +153,9 @@ def score(gait: GaitParams, ground: GroundModel, signals: Signals | None, reason
             f"body_on_ground: body clearance {clearance:.4f} m", weights, violations, s.reward
         )
     else:
-        reward = compute_reward(metrics, weights, violations, s.reward, s.policy)
+        excess = (constraint_excess(metrics, s.limits, robot) if s.policy.mode == "ramp"
+                  else None)
+        reward = compute_reward(metrics, weights, violations, s.reward, s.policy, excess=excess)
     incline = incline_metrics(signals.select(window_slice(signals.time_s, window)),
                               metrics.energy_j, robot.total_mass_kg, gait.period_s,
                               metrics.min_body_clearance_m, s.metrics.min_distance_m)
