@@ -24,6 +24,7 @@ import numpy as np
 
 from tgpso.control.adaptive import AdaptiveSettings
 from tgpso.control.gait_table import SOIL_GAITS, TABLE1_GAITS, GaitTable
+from tgpso.control.sensing import EstimatorSettings
 from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.courses import Course
@@ -66,22 +67,32 @@ class SensingReport:
     true_mean_stance_m: float
     """True mean stance sinkage over the walk (m; what the one-gait task classifies)."""
     speed_mps: float
+    max_error_m: float = math.nan
+    """Largest |estimate - truth| of a landing (m)."""
+    slope_deg: float = math.nan
+    """Mean sensed slope along the heading (degrees, uphill positive; landings that fit a
+    plane)."""
+    roughness_m: float = math.nan
+    """Mean sensed roughness (the stance-plane fit's rms residual, m)."""
 
 
 def measure_sensing(ground: GroundModel, gait: GaitParams, walk_s: float = 10.0,
-                    skip_cycles: float = 2.0, settings: CourseSettings | None = None
-                    ) -> SensingReport:
-    """Walk ``ground`` with ``gait`` for ``walk_s`` (s) and measure the estimator on the
-    landings after ``skip_cycles`` gait cycles."""
+                    skip_cycles: float = 2.0, settings: CourseSettings | None = None,
+                    estimator: EstimatorSettings | None = None) -> SensingReport:
+    """Walk ``ground`` with ``gait`` for ``walk_s`` (s) and measure the estimator (default
+    settings unless ``estimator``) on the landings after ``skip_cycles`` gait cycles."""
     s = settings or CourseSettings(max_time_s=walk_s)
     course = Course(((ground, 1000.0),), spec=ground.name)
+    adaptive = AdaptiveSettings(CALIBRATED_THRESHOLDS, estimator=estimator or EstimatorSettings())
     with course_simulator(course, s) as sim:
         result = walk_course(sim, course, GaitTable.uniform(gait, "calibration gait"),
-                             AdaptiveSettings(CALIBRATED_THRESHOLDS), s, "calibration")
+                             adaptive, s, "calibration")
     start_s = skip_cycles * gait.period_s
     lands = [ln for ln in result.landings if ln.time_s >= start_s]
     est = np.array([ln.estimated_sinkage_m for ln in lands])
     true = np.array([ln.true_sinkage_m for ln in lands])
+    sensed = [ln.estimate for d in result.decisions for ln in d.landings
+              if ln.estimate.time_s >= start_s]
     cycles = [c for c in result.cycles if c.start_s >= start_s]
     nan = math.nan
     return SensingReport(
@@ -93,7 +104,15 @@ def measure_sensing(ground: GroundModel, gait: GaitParams, walk_s: float = 10.0,
         error_m=float((est - true).mean()) if est.size else nan,
         rms_error_m=float(np.sqrt(np.mean((est - true) ** 2))) if est.size else nan,
         true_mean_stance_m=float(np.mean([c.sinkage_m for c in cycles])) if cycles else nan,
-        speed_mps=float(np.mean([c.speed_mps for c in cycles])) if cycles else nan)
+        speed_mps=float(np.mean([c.speed_mps for c in cycles])) if cycles else nan,
+        max_error_m=float(np.abs(est - true).max()) if est.size else nan,
+        slope_deg=_nanmean([e.slope_deg for e in sensed]),
+        roughness_m=_nanmean([e.roughness_m for e in sensed]))
+
+
+def _nanmean(values: list[float]) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.mean(finite)) if finite else math.nan
 
 
 def calibrate(references: Mapping[str, GroundModel], table: GaitTable, name: str,
