@@ -1,16 +1,21 @@
-"""Feel the ground and classify it: sinkage at every tripod landing -> a debounced class.
+"""Feel the ground and classify it: sinkage at every landing -> a debounced class.
 
 ``GroundDetector.sense(latest, period_s)`` reads the newest interval's sensor samples (with a
-tail of the one before, which gives its first landings their preceding swing) and, per tripod
-landing in them,
+tail of the one before, which gives its first landings their preceding swing) and, per landing
+of a support group of the gait family walked (the tripod's two tripods by default) in them,
 
 1. estimates the sinkage (``tgpso.control.sensing``: robot sensors only; or, labelled
    ``oracle``, the true sinkage of the same feet against the known ground plane, read from
    privileged traces the detector's owner must declare: ``privileged_channels``);
-2. classifies the larger of this and the previous landing's value (each estimate is a lower
-   bound of the supporting tripod's sinkage: one landing of each tripod) with sinkage
-   thresholds, and debounces the classes (``Debouncer``: a new class is accepted only after
-   ``confirm_landings`` consecutive landings agree, so one noisy step does not flip it).
+2. classifies the largest of this and the previous landings' values, one landing per support
+   group (each estimate is a lower bound of the supporting feet's sinkage; the tripod: this
+   and the previous landing) with sinkage thresholds, and debounces the classes
+   (``Debouncer``: a new class is accepted only after ``confirm_landings`` consecutive
+   landings agree, so one noisy step does not flip it).
+
+It also keeps the ground's shape as sensed (``shape``: the mean slope along the heading and
+roughness of the stance planes of the last landings, one per support group), which the
+adaptive controller reads beside the class.
 
 The adaptive controller acts on the accepted class; the fixed-gait strategies keep a detector
 only so that the course can score what it would have detected.
@@ -18,17 +23,20 @@ only so that the course can score what it would have detected.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from tgpso.control.oracle import ORACLE_CHANNELS, oracle_sinkage_m
 from tgpso.control.protocol import Landing
-from tgpso.control.sensing import EstimatorSettings, estimate_sinkage
+from tgpso.control.sensing import EstimatorSettings, estimate_sinkage, landing_groups
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.sim.sensed import SensedSignals
 from tgpso.terrain.classify import Thresholds, classify
 
-__all__ = ["AdaptiveSettings", "Debouncer", "GroundDetector", "Sensing", "detection_record"]
+__all__ = ["AdaptiveSettings", "Debouncer", "GroundDetector", "GroundShape", "Sensing",
+           "detection_record"]
 
 Sensing = Literal["robot", "oracle"]
 
@@ -59,6 +67,16 @@ class AdaptiveSettings:
         return ORACLE_CHANNELS if self.sensing == "oracle" else frozenset()
 
 
+@dataclass(frozen=True)
+class GroundShape:
+    """The ground's shape as sensed at the last landings (level and smooth: zeros)."""
+
+    slope_deg: float = 0.0
+    """Slope along the heading (degrees, positive uphill)."""
+    roughness_m: float = 0.0
+    """Rms residual of the stance-plane fit (m)."""
+
+
 def detection_record(settings: AdaptiveSettings) -> dict[str, Any]:
     """The course record's keys for how a detector sensed and classified."""
     a = settings
@@ -70,6 +88,8 @@ def detection_record(settings: AdaptiveSettings) -> dict[str, Any]:
         "thresholds": {"sand_m": a.thresholds.sand_m, "clay_m": a.thresholds.clay_m,
                        "source": a.thresholds.source},
         "confirm_landings": a.confirm_landings,
+        **({"slope_correction": {"level_below_deg": a.estimator.level_below_deg}}
+           if a.estimator.slope_correction else {}),
     }
 
 
@@ -102,8 +122,10 @@ class GroundDetector:
     """Landings and the accepted class from the sensed record, interval by interval."""
 
     def __init__(self, settings: AdaptiveSettings, dt_s: float,
-                 robot: RobotGeometry = DEFAULT_ROBOT) -> None:
+                 robot: RobotGeometry = DEFAULT_ROBOT, family: GaitFamily = TRIPOD) -> None:
         self.settings, self.dt_s, self.robot = settings, dt_s, robot
+        self.family = family
+        self._groups = landing_groups(family)
         self.debouncer = Debouncer(settings.confirm_landings)
         self.landings: list[Landing] = []
         self._previous: SensedSignals | None = None
@@ -118,6 +140,21 @@ class GroundDetector:
     def sinkage_m(self) -> float:
         """The last value classified (m; NaN before the first landing)."""
         return self.landings[-1].classified_m if self.landings else float("nan")
+
+    @property
+    def shape(self) -> GroundShape:
+        """Mean slope and roughness of the last landings that fitted a plane, one per support
+        group (level and smooth before any)."""
+        recent = [ln.estimate for ln in self.landings[-len(self._groups.groups):]]
+        slopes = [e.slope_deg for e in recent if math.isfinite(e.slope_deg)]
+        rough = [e.roughness_m for e in recent if math.isfinite(e.roughness_m)]
+        return GroundShape(sum(slopes) / len(slopes) if slopes else 0.0,
+                           sum(rough) / len(rough) if rough else 0.0)
+
+    def walk_family(self, family: GaitFamily) -> None:
+        """Read the landings sensed from now on as ``family``'s support groups."""
+        if family != self.family:
+            self.family, self._groups = family, landing_groups(family)
 
     def sense(self, latest: SensedSignals, period_s: float) -> tuple[Landing, ...]:
         """The landings of the record's newest samples (``period_s``: the period of the gait
@@ -134,14 +171,16 @@ class GroundDetector:
         estimates = estimate_sinkage(window.joint_pos_rad, window.body_quat,
                                      window.foot_force_n, self.dt_s, period_s, first,
                                      self._accepted_until, until, self.robot, est,
-                                     window.gravity_mps2)
+                                     window.gravity_mps2, self._groups)
         self._accepted_until = until
         self._previous = latest
         new = []
         for e in estimates:
             value = (e.sinkage_m if self.settings.sensing == "robot"
                      else oracle_sinkage_m(window, e, first))
-            recent = [value] + [ln.sinkage_m for ln in self.landings[-1:]]
+            previous = len(self._groups.groups) - 1  # one landing of each group in all
+            recent = [value] + [ln.sinkage_m for ln in
+                                (self.landings[-previous:] if previous else [])]
             classified = max(recent)
             observed = classify(classified, self.settings.thresholds)
             accepted = self.debouncer.update(observed)

@@ -10,6 +10,7 @@ joint targets whoever chose it.
 
 from __future__ import annotations
 
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.oscillator import CycleTargets, GaitOscillator
 from tgpso.gait.params import GaitParams
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
@@ -18,13 +19,14 @@ __all__ = ["GaitDriver"]
 
 
 class GaitDriver:
-    """One gait cycle of joint targets per call, for the gait chosen."""
+    """One gait cycle of joint targets per call, for the gait chosen (in ``family``)."""
 
     def __init__(self, dt_s: float, robot: RobotGeometry = DEFAULT_ROBOT, *,
-                 ramp_cycles: float = 1.0, transition_cycles: float = 1.0) -> None:
+                 ramp_cycles: float = 1.0, transition_cycles: float = 1.0,
+                 family: GaitFamily = TRIPOD) -> None:
         if not (ramp_cycles > 0 and transition_cycles > 0):
             raise ValueError("gait driver: ramp_cycles and transition_cycles must be > 0")
-        self.dt_s, self.robot = dt_s, robot
+        self.dt_s, self.robot, self.family = dt_s, robot, family
         self.ramp_cycles, self.transition_cycles = ramp_cycles, transition_cycles
         self._oscillator: GaitOscillator | None = None
 
@@ -38,7 +40,8 @@ class GaitDriver:
         if self._oscillator is None:
             self._oscillator = GaitOscillator(gait, self.dt_s, self.robot,
                                               ramp_cycles=self.ramp_cycles,
-                                              transition_cycles=self.transition_cycles)
+                                              transition_cycles=self.transition_cycles,
+                                              family=self.family)
         elif gait != self._oscillator.gait:
             self._oscillator.request(gait)
         return self._oscillator.next_cycle()

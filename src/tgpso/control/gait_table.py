@@ -20,7 +20,13 @@ terrain's class (from its config.json), the best reward winning among seeds; TGP
 preferred when a comparison holds several methods.
 From a TOML file (``gait_table_from_toml``): ``[rock]``, ``[sand]``, ``[clay]`` tables with
 ``step_length_m``, ``step_height_m``, ``step_frequency_hz``, and an optional top-level
-``source`` string.  Every problem (a missing class among them) is one ValueError line.
+``source`` string; optionally ``[[bin]]`` tables, each a gait (the same three keys) for one
+``class`` on ground whose sensed slope and roughness lie in its bins: ``min_slope_deg``,
+``max_slope_deg`` (slope along the heading, degrees, positive uphill), ``min_roughness_m``,
+``max_roughness_m`` (the stance-plane fit's rms residual, m), each optional (open), a bin
+holding [min, max).  The first bin that holds the sensed shape gives the gait, else the class's
+own table: a table without bins is today's table on any ground.  Every problem (a missing
+class among them) is one ValueError line.
 """
 
 from __future__ import annotations
@@ -38,19 +44,56 @@ from tgpso.results.runs import finished_runs, read_run
 from tgpso.terrain.classify import TerrainClass
 from tgpso.tomlfile import read_toml
 
-__all__ = ["SOIL_GAITS", "TABLE1_GAITS", "GaitTable", "gait_table_from_results",
-           "gait_table_from_toml"]
+__all__ = ["BIN_KEYS", "SOIL_GAITS", "TABLE1_GAITS", "GaitBin", "GaitTable",
+           "gait_table_from_results", "gait_table_from_toml"]
 
 CLASSES: tuple[TerrainClass, ...] = tuple(TerrainClass)
 _GAIT_KEYS = ("step_length_m", "step_height_m", "step_frequency_hz")
 
 
+BIN_KEYS = ("min_slope_deg", "max_slope_deg", "min_roughness_m", "max_roughness_m")
+"""The optional edges of a ``[[bin]]`` table (open when left out)."""
+
+
+@dataclass(frozen=True)
+class GaitBin:
+    """A gait for one class on ground of a sensed slope and roughness in [min, max)."""
+
+    terrain_class: str
+    gait: GaitParams
+    min_slope_deg: float = -math.inf
+    max_slope_deg: float = math.inf
+    min_roughness_m: float = -math.inf
+    max_roughness_m: float = math.inf
+
+    def __post_init__(self) -> None:
+        if self.terrain_class not in CLASSES:
+            raise ValueError(f"gait bin: unknown class {self.terrain_class!r}; classes are "
+                             "rock, sand and clay")
+        if not (self.min_slope_deg < self.max_slope_deg
+                and self.min_roughness_m < self.max_roughness_m):
+            raise ValueError("gait bin: each min must be below its max")
+
+    def holds(self, terrain_class: str, slope_deg: float, roughness_m: float) -> bool:
+        return (terrain_class == self.terrain_class
+                and self.min_slope_deg <= slope_deg < self.max_slope_deg
+                and self.min_roughness_m <= roughness_m < self.max_roughness_m)
+
+    def as_dict(self) -> dict[str, Any]:
+        edges = {k: getattr(self, k) for k in BIN_KEYS if math.isfinite(getattr(self, k))}
+        return {"class": self.terrain_class, **edges,
+                **dict(zip(_GAIT_KEYS, self.gait.as_tuple(), strict=True))}
+
+
 @dataclass(frozen=True)
 class GaitTable:
-    """One gait per terrain class, and a sentence saying how the table was made."""
+    """One gait per terrain class (and optional bins of sensed slope and roughness), and a
+    sentence saying how the table was made."""
 
     gaits: Mapping[str, GaitParams]
     source: str
+    bins: tuple[GaitBin, ...] = ()
+    """Gaits for a class on sloped or rough ground, first match first (``gait_for``)."""
 
     def __post_init__(self) -> None:
         missing = [c for c in CLASSES if c not in self.gaits]
@@ -68,17 +111,24 @@ class GaitTable:
         """The same gait on every class (a fixed-gait strategy)."""
         return cls({c: gait for c in CLASSES}, source)
 
-    def gait_for(self, terrain_class: str) -> GaitParams:
+    def gait_for(self, terrain_class: str, slope_deg: float = 0.0,
+                 roughness_m: float = 0.0) -> GaitParams:
+        """The gait of the first bin holding the class, slope (degrees, uphill positive) and
+        roughness (m) sensed, else the class's own."""
+        for b in self.bins:
+            if b.holds(terrain_class, slope_deg, roughness_m):
+                return b.gait
         return self.gaits[terrain_class]
 
     @property
     def is_uniform(self) -> bool:
-        return len(set(self.gaits.values())) == 1
+        return len(set(self.gaits.values()) | {b.gait for b in self.bins}) == 1
 
     def as_dict(self) -> dict[str, Any]:
         return {"source": self.source,
                 "gaits": {c: dict(zip(_GAIT_KEYS, self.gaits[c].as_tuple(), strict=True))
-                          for c in CLASSES}}
+                          for c in CLASSES},
+                **({"bins": [b.as_dict() for b in self.bins]} if self.bins else {})}
 
 
 TABLE1_GAITS = GaitTable({
@@ -110,12 +160,39 @@ def gait_table_from_toml(path: str | Path) -> GaitTable:
     source = data.pop("source", f"gait table file {p}")
     if not isinstance(source, str):
         raise ValueError(f"{origin}: source must be a string")
+    bins = data.pop("bin", [])
+    if not isinstance(bins, list):
+        raise ValueError(f"{origin}: bin must be an array of tables ([[bin]])")
     gaits = {}
     for cls, table in data.items():
         if not isinstance(table, Mapping):
             raise ValueError(f"{origin}: {cls} must be a table of {', '.join(_GAIT_KEYS)}")
         gaits[cls] = _gait(table, f"{origin}: [{cls}]")
-    return GaitTable(gaits, source)
+    return GaitTable(gaits, source, tuple(_bin(b, f"{origin}: bin {k}")
+                                          for k, b in enumerate(bins, 1)))
+
+
+def _bin(record: object, where: str) -> GaitBin:
+    if not isinstance(record, Mapping):
+        raise ValueError(f"{where}: must be a table")
+    unknown = sorted(set(record) - {"class", *BIN_KEYS, *_GAIT_KEYS})
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {', '.join(unknown)}; expected class, "
+                         f"{', '.join(BIN_KEYS)} (optional) and {', '.join(_GAIT_KEYS)}")
+    cls = record.get("class")
+    if not isinstance(cls, str):
+        raise ValueError(f"{where}: class must be rock, sand or clay, got {cls!r}")
+    edges = {}
+    for k in BIN_KEYS:
+        if k in record:
+            v = record[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
+                raise ValueError(f"{where}: {k} must be a number, got {v!r}")
+            edges[k] = float(v)
+    try:
+        return GaitBin(cls, _gait(record, where), **edges)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
 
 
 def _gait(record: Mapping[str, Any], where: str) -> GaitParams:

@@ -41,9 +41,9 @@ from tgpso.gait.kinematics import body_feet_fk
 from tgpso.metrics.stance import StanceSettings, stance_mask, stance_onsets, touchdown_index
 from tgpso.robot import DEFAULT_ROBOT, GRAVITY_MPS2, N_LEGS, RobotGeometry
 
-__all__ = ["MAX_INCLINATION_DEG", "EstimatorSettings", "LandingGroups", "SinkageEstimate", "estimate_sinkage",
-           "gravity_aligned_feet_m", "gravity_aligned_heights_m", "landing_groups",
-           "stance_plane"]
+__all__ = ["MAX_INCLINATION_DEG", "EstimatorSettings", "LandingGroups", "SinkageEstimate",
+           "estimate_sinkage", "gravity_aligned_feet_m", "gravity_aligned_heights_m",
+           "landing_groups", "stance_plane"]
 
 MAX_INCLINATION_DEG = 45.0
 """A fitted stance plane steeper than this is no ground the robot stands on (the feet fix it
