@@ -10,6 +10,13 @@ the geometric means of neighbouring references (``tgpso.experiments.course_sensi
 whose references agree with the data file at their written digits is reproduced and kept as
 written; one that differs needs ``--write --version N`` (N above the file's) to become set vN.
 Without ``--write`` the exit status is 1 if any set differs.
+
+    python benchmarks/course_sensing.py --errors
+
+prints instead the course README's table of the estimator on slopes and rough ground
+(``tgpso.experiments.course_sensing.shape_error_rows``: rock and dry-sand level and at -10,
+-5, +5, +10 degrees, generated rough rock; each walked 10 s with its class's built-in gait,
+with the level estimator and slope-aware; about 30 s on one core).
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ from tgpso.experiments.course_sensing import (
     measure_references,
     recalibrated,
     reproduces,
+    shape_error_rows,
 )
 from tgpso.terrain.estimate_thresholds import (
     estimate_calibrations_text,
@@ -40,7 +48,12 @@ def main(argv: list[str] | None = None) -> int:
                    help="the version a set that differs becomes (above the file's)")
     p.add_argument("--out", type=Path, default=None,
                    help="file to write (default: the package's data file)")
+    p.add_argument("--errors", action="store_true",
+                   help="print the estimator's error on slopes and rough ground instead")
     args = p.parse_args(argv)
+    if args.errors:
+        print_errors()
+        return 0
     path = estimate_thresholds_path()
     previous = read_estimate_calibrations(path) if path.is_file() else {}
     command = shlex.join(["python", "benchmarks/course_sensing.py", "--write",
@@ -70,6 +83,20 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {target}")
         return 0
     return 1 if differs else 0
+
+
+def print_errors() -> None:
+    """The README's table (mm; errors are estimate - truth of the same feet, same instant)."""
+    print("| ground | surface | landings | truth mm | level: mean error mm | level: worst mm | "
+          "slope-aware: mean error mm | slope-aware: worst mm | sensed slope deg | "
+          "roughness mm |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for row in shape_error_rows():
+        lv, aw = row.level, row.aware
+        print(f"| {row.case.preset} | {row.case.label} | {aw.n_landings} | "
+              f"{aw.true_end_m * 1e3:.3f} | {lv.error_m * 1e3:+.3f} | {lv.max_error_m * 1e3:.3f} | "
+              f"{aw.error_m * 1e3:+.3f} | {aw.max_error_m * 1e3:.3f} | {aw.slope_deg:+.2f} | "
+              f"{aw.roughness_m * 1e3:.3f} |", flush=True)
 
 
 if __name__ == "__main__":

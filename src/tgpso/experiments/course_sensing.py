@@ -12,10 +12,15 @@ for one of the registry's ``estimate-*`` sets (``ESTIMATE_SET_DEFINITIONS``) and
 file at its digits keeps the set as written; one that differs makes a new version.
 ``benchmarks/course_sensing.py`` runs it for every set and writes
 ``src/tgpso/data/estimate_thresholds.toml`` (read by ``tgpso.terrain.estimate_thresholds``).
+
+``shape_error_rows()`` measures the estimator on sloped and rough ground (``SHAPE_CASES``),
+level and slope-aware (``EstimatorSettings.slope_correction``) on the same walk's conditions:
+``benchmarks/course_sensing.py --errors`` prints them as the course README's table.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -29,6 +34,8 @@ from tgpso.gait.params import GaitParams
 from tgpso.ground.base import GroundModel
 from tgpso.ground.courses import Course
 from tgpso.ground.files import resolve_terrain
+from tgpso.ground.generator import family_surface
+from tgpso.ground.surface import FLAT, Surface
 from tgpso.model.scene import PHYSICS_VERSION
 from tgpso.provenance import versions
 from tgpso.tasks.course import CourseSettings, course_simulator, walk_course
@@ -40,9 +47,22 @@ from tgpso.terrain.estimate_thresholds import (
 )
 from tgpso.terrain.thresholds import CALIBRATED_THRESHOLDS, thresholds_from_reference
 
-__all__ = ["ESTIMATE_SET_DEFINITIONS", "EstimateSetDefinition", "SensingReport", "calibrate",
-           "conditions_now", "measure_references", "measure_sensing", "new_calibration",
-           "recalibrated", "reproduces"]
+__all__ = [
+    "ESTIMATE_SET_DEFINITIONS",
+    "SHAPE_CASES",
+    "EstimateSetDefinition",
+    "SensingReport",
+    "ShapeCase",
+    "ShapeErrorRow",
+    "calibrate",
+    "conditions_now",
+    "measure_references",
+    "measure_sensing",
+    "new_calibration",
+    "recalibrated",
+    "reproduces",
+    "shape_error_rows",
+]
 
 
 @dataclass(frozen=True)
@@ -209,3 +229,57 @@ def conditions_now(definition: EstimateSetDefinition) -> str:
         f", soil presets v{v['soil_presets']}" if soil else "")
     dt_ms = CourseSettings().physics.timestep_s * 1e3
     return f"MuJoCo {v['mujoco']}, dt {dt_ms:g} ms, {presets}, physics v{PHYSICS_VERSION}"
+
+
+@dataclass(frozen=True)
+class ShapeCase:
+    """A preset on one surface, walked with its class's gait of the built-in table."""
+
+    preset: str
+    surface: Surface
+    label: str
+
+    def ground(self) -> GroundModel:
+        return dataclasses.replace(resolve_terrain(self.preset),  # type: ignore[type-var]
+                                   surface=self.surface)
+
+
+def _slopes(preset: str) -> list[ShapeCase]:
+    return [ShapeCase(preset, FLAT, "level")] + [
+        ShapeCase(preset, Surface(slope_deg=d), f"slope {d:+g} deg") for d in (-10, -5, 5, 10)]
+
+
+SHAPE_CASES: tuple[ShapeCase, ...] = (
+    *_slopes("rock"),
+    *(ShapeCase("rock", family_surface("rough", d, 0), f"rough (generator, difficulty {d:g}, "
+                f"seed 0: rms {family_surface('rough', d, 0).roughness_rms_m * 1e3:g} mm)")
+      for d in (0.1, 0.2)),
+    *_slopes("dry-sand"),
+)
+"""The grounds of the README's sensing-on-slopes table: rock and dry-sand level and at
+-10, -5, +5, +10 degrees (uphill positive), and generated rough rock."""
+
+
+@dataclass(frozen=True)
+class ShapeErrorRow:
+    """One case, the level estimator and the slope-aware one (each its own walk)."""
+
+    case: ShapeCase
+    level: SensingReport
+    aware: SensingReport
+
+
+def shape_error_rows(cases: tuple[ShapeCase, ...] = SHAPE_CASES, walk_s: float = 10.0
+                     ) -> list[ShapeErrorRow]:
+    """Each case walked ``walk_s`` (s) with the built-in table's gait of its class (Table 1 on
+    rigid ground, soil on soil), once with the level estimator (the default) and once
+    slope-aware."""
+    aware = EstimatorSettings(slope_correction=True)
+    rows = []
+    for case in cases:
+        ground = case.ground()
+        table = TABLE1_GAITS if ground.uses_rigid_contact else SOIL_GAITS
+        gait = table.gait_for(ground.terrain_class or TerrainClass.ROCK)
+        rows.append(ShapeErrorRow(case, measure_sensing(ground, gait, walk_s),
+                                  measure_sensing(ground, gait, walk_s, estimator=aware)))
+    return rows
