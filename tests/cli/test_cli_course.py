@@ -70,6 +70,11 @@ def test_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     (["--course", "rock:1", "--video", "out.txt"], "out.txt"),
     (["--course", "rock:1", "--video", "o.gif", "--video-size", "33x10"], "even"),
     (["--course", "rock:1", "--video", "o.gif", "--video-fps", "0"], "fps"),
+    (["--course", "rock:1", "--level-below-deg", "2"], "needs --slope-sensing"),
+    (["--course", "rock:1", "--slope-sensing", "--level-below-deg", "-1"], ">= 0"),
+    (["--course", "rock:1", "--slope-sensing", "--level-below-deg", "nan"], ">= 0"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--slope-sensing"],
+     "only to the --compare rivals"),
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str],
                                           argv: list[str], message: str) -> None:
@@ -150,3 +155,23 @@ def test_a_user_controller_reading_truth_is_one_line(capsys: pytest.CaptureFixtu
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "controller peek:Peek: decide() at t = 1.0" in err
     assert "ground_height_m is privileged" in err
+
+
+def test_slope_sensing_reads_a_rock_slope_as_rock(capsys: pytest.CaptureFixture[str],
+                                                  tmp_path: Path) -> None:
+    course = tmp_path / "slope.toml"
+    course.write_text('[[patch]]\nterrain = "rock"\nlength_m = 3.0\n'
+                      "[patch.surface]\nslope_deg = 10.0\n")
+    found = {}
+    for flags in ([], ["--slope-sensing"]):
+        code, out, _ = run(capsys, "course", "--course", str(course), "--json",
+                           "--max-time-s", "5", *flags)
+        assert code == 0
+        found[bool(flags)] = json.loads(out)
+    level, aware = found[False], found[True]
+    assert "slope_correction" not in level
+    assert aware["slope_correction"] == {"level_below_deg": 1.0}
+    # the level reading takes the 10 degree climb for ~2 cm of sinkage; slope-aware, rock's
+    assert level["segments"][0]["estimated_sinkage_m"] > 0.01
+    assert abs(aware["segments"][0]["estimator_error_m"]) < 1e-3
+    assert aware["segments"][0]["detected"] == "rock"

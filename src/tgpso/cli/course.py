@@ -49,6 +49,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "if the course has soil, else estimate-table1), estimate-table1 "
                         "(calibrated on Table 1 rock / sand / clay), estimate-soil (on rock / "
                         "dry-sand / wet-loam), or a JSON file")
+    p.add_argument("--slope-sensing", action="store_true",
+                   help="remove the ground's inclination (the stance plane of the feet, the "
+                        "IMU's gravity) from the robot's sinkage estimate (opt-in; level "
+                        "ground reads the same)")
+    p.add_argument("--level-below-deg", type=float, default=None, metavar="DEG",
+                   help="with --slope-sensing: inclinations below this count as level "
+                        "(default 1 degree)")
     p.add_argument("--confirm", type=int, default=None, metavar="N",
                    help="landings of one class needed to accept it (debouncing; default 3)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
@@ -112,7 +119,8 @@ def _check_user_flags(args: argparse.Namespace) -> None:
                          "your own declares any privileged traces it reads itself "
                          "(privileged_channels)")
     unused = [f for f, v in (("--thresholds", args.thresholds != "auto"),
-                             ("--confirm", args.confirm is not None)) if v]
+                             ("--confirm", args.confirm is not None),
+                             ("--slope-sensing", args.slope_sensing)) if v]
     if unused and not args.compare:
         raise UsageError(f"{' and '.join(unused)} set the built-in strategies' detection; "
                          "with a controller of your own they apply only to the --compare "
@@ -128,6 +136,20 @@ def _thresholds(text: str, course: Any) -> Any:
     if text == "auto":
         return robot_thresholds(has_soil(course))
     return thresholds_from_arg(text, Classifies.ESTIMATE, extra=("auto",))
+
+
+def _estimator(args: argparse.Namespace) -> Any:
+    """The sinkage estimator's settings: the default, or slope-aware (--slope-sensing)."""
+    from tgpso.control.sensing import EstimatorSettings
+
+    if args.level_below_deg is not None and not args.slope_sensing:
+        raise UsageError("--level-below-deg needs --slope-sensing")
+    if not args.slope_sensing:
+        return EstimatorSettings()
+    level = 1.0 if args.level_below_deg is None else args.level_below_deg
+    if not (math.isfinite(level) and level >= 0):
+        raise UsageError(f"--level-below-deg must be a number >= 0 (degrees), got {level}")
+    return EstimatorSettings(slope_correction=True, level_below_deg=level)
 
 
 def _check_args(args: argparse.Namespace) -> None:
@@ -169,7 +191,8 @@ def run(args: argparse.Namespace) -> int:
         _check_user_flags(args)
     adaptive = AdaptiveSettings(_thresholds(args.thresholds, course),
                                 sensing=args.sensing or "robot",
-                                confirm_landings=3 if args.confirm is None else args.confirm)
+                                confirm_landings=3 if args.confirm is None else args.confirm,
+                                estimator=_estimator(args))
     controller = _controller(args, strategy, table, adaptive)
     if args.plot and not {"sensing", "thresholds"} <= set(description(controller)):
         raise UsageError("--plot draws the sensed sinkage against the thresholds: it needs a "
