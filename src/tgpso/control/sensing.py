@@ -1,32 +1,45 @@
 """Foot sinkage as the robot senses it: joint encoders, IMU orientation and foot forces only.
 
-The estimator (one estimate per tripod touch-down):
+The estimator (one estimate per landing of a support group: the tripod's two tripods by
+default, any gait family's groups with ``groups=landing_groups(family)``):
 
 1. Leg kinematics: the joint encoders give each foot centre in the body frame
    (``tgpso.gait.kinematics.body_feet_fk``).
 2. The IMU's orientation rotates those vectors into a gravity-aligned frame at the body
-   origin; only their vertical component h_i (m, up) is used, so the unknown heading and the
-   unknown body height do not matter.
+   origin: heights h_i (m, up) and horizontal positions; the unknown body position does not
+   matter (everything is relative to the supporting feet).
 3. The foot force sensors give stance phases (``tgpso.metrics.stance``, hysteresis and
    debouncing) and each stance phase's touch-down sample (the first sample of the run of
    force above ``touch_n`` that contains its onset).
-4. At a tripod's touch-down the landing feet are at the ground surface, while the feet of the
-   other tripod, which carried the robot during the half cycle before, have sunk into it:
-   their height difference is that tripod's sinkage,
+4. At a group's touch-down the landing feet are at the ground surface, while the supporting
+   feet (the family's legs standing just before it: for the tripod, the other tripod), which
+   carried the robot during its swing, have sunk into it: on level ground their height
+   difference is the sinkage,
 
        s = mean over landing feet i of [ h_i(t_c) - mean over supporting feet j of h_j(t_c) ]
 
    with t_c the contact instant, read as the midpoint of the last unloaded and the first loaded
    sample (as ``metrics.sinkage``'s "touchdown" reference; the contact lies between them).
+5. The stance plane (``stance_plane``): the same feet at the same instants, relative to the
+   supporting feet's centroid, fix the ground's plane (three or more landing feet: their own
+   plane, since they are at the surface; fewer: landing and supporting feet together, the
+   supporting ones sunk equally).  Its inclination, its slope along the heading and the fit's
+   rms residual (roughness) are recorded with every estimate; with
+   ``EstimatorSettings.slope_correction`` (opt-in) a landing inclined by at least
+   ``level_below_deg`` gives the supporting feet's depth below that plane instead of the level
+   difference, which on a slope of theta is off by about the feet's offset x tan(theta)
+   (19.7 mm at 10 degrees with the Table 1 rock gait).  Below it, and always without the
+   option, the estimate is the level one, to the bit.
 
-What it assumes: the surface under all six feet is at one height (flat ground; a patch
-boundary under the robot is flat too), a landing foot has not yet sunk at its first loaded
-sample, and the supporting feet are still in stance at the other tripod's touch-down (duty
-factor 0.5 gives a short double support).  It measures the supporting tripod's sinkage at the
-*end* of its stance (its deepest), not the mean over the stance that ``metrics.sinkage``
-averages; the error against the truth of the same feet at the same instant is measured in
-``tasks.course`` and reported per preset.  Nothing here reads a world position or the ground
-height: the function takes the encoder, IMU and force arrays only.
+What it assumes: the surface under all the feet is one plane (level without the option; a
+patch boundary under the robot is too), a landing foot has not yet sunk at its first loaded
+sample, and the supporting feet are still in stance at the touch-down.  It measures the
+supporting feet's sinkage at the *end* of the tripod's stance (its deepest), not the mean over
+the stance that ``metrics.sinkage`` averages; the error against the truth of the same feet at
+the same instant is measured in ``tasks.course`` and reported per preset.  On rough ground the
+plane of three landing feet is not the surface under the supporting ones: neither reading is
+trustworthy there, and the roughness says so.  Nothing here reads a world position or the
+ground height: the function takes the encoder, IMU and force arrays only.
 """
 
 from __future__ import annotations
@@ -52,7 +65,8 @@ badly): no plane."""
 
 @dataclass(frozen=True)
 class EstimatorSettings:
-    """How touch-downs are read from the foot forces and grouped into tripod landings.
+    """How touch-downs are read from the foot forces and grouped into landings, and whether the
+    slope is removed.
 
     Spans are fractions of the gait period the robot is walking (it knows its own gait)."""
 
@@ -102,7 +116,7 @@ def landing_groups(family: GaitFamily = TRIPOD) -> LandingGroups:
 
 @dataclass(frozen=True)
 class SinkageEstimate:
-    """The sinkage of one supporting tripod, read at the other tripod's touch-down."""
+    """The sinkage of the supporting feet, read at a support group's touch-down."""
 
     sample: int
     """Index (in the whole record) of the first landing foot's first loaded sample."""
@@ -113,7 +127,8 @@ class SinkageEstimate:
     landing_feet: tuple[int, ...]
     """Zero-based legs whose touch-down this landing is."""
     support_feet: tuple[int, ...]
-    """Zero-based legs of the other tripod in stance at the landing (whose sinkage it is)."""
+    """Zero-based supporting legs in stance at the landing (whose sinkage it is; for the tripod,
+    the other tripod's)."""
     contact_samples: tuple[int, ...]
     """Per landing foot, its first loaded sample (whole-record index); the contact instant is
     half a step before it."""
