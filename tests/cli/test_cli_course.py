@@ -71,6 +71,9 @@ def test_text_output(capsys: pytest.CaptureFixture[str]) -> None:
     (["--course", "rock:1", "--video", "o.gif", "--video-size", "33x10"], "even"),
     (["--course", "rock:1", "--video", "o.gif", "--video-fps", "0"], "fps"),
     (["--course", "rock:1", "--level-below-deg", "2"], "needs --slope-sensing"),
+    (["--course", "rock:1", "--gait-family", "gallop"], "--gait-family: unknown 'gallop'"),
+    (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--gait-family", "wave"],
+     "only to the --compare rivals"),
     (["--course", "rock:1", "--slope-sensing", "--level-below-deg", "-1"], ">= 0"),
     (["--course", "rock:1", "--slope-sensing", "--level-below-deg", "nan"], ">= 0"),
     (["--course", "rock:1", "--strategy", f"{EXAMPLE}:SlowOnSoft", "--slope-sensing"],
@@ -175,3 +178,19 @@ def test_slope_sensing_reads_a_rock_slope_as_rock(capsys: pytest.CaptureFixture[
     assert level["segments"][0]["estimated_sinkage_m"] > 0.01
     assert abs(aware["segments"][0]["estimator_error_m"]) < 1e-3
     assert aware["segments"][0]["detected"] == "rock"
+
+
+def test_a_course_in_another_gait_family(capsys: pytest.CaptureFixture[str]) -> None:
+    records = {}
+    for family in ("tripod", "tetrapod"):
+        code, out, _ = run(capsys, "course", "--course", "rock:5", "--gait-family", family,
+                           "--max-time-s", "4", "--json", *(["--compare"] * (family != "tripod")))
+        assert code == 0
+        records[family] = json.loads(out)
+    tripod, tetrapod = records["tripod"], records["tetrapod"]
+    assert tetrapod["gait_family"] == "tetrapod" and "gait_family" not in tripod
+    # three support groups land per cycle against the tripod's two
+    assert len(tetrapod["landings"]) >= 1.3 * len(tripod["landings"]) > 0
+    assert all(abs(ln["estimated_sinkage_m"] - ln["true_sinkage_m"]) < 2e-4
+               for ln in tetrapod["landings"])
+    assert len(tetrapod["comparison"]) == 5

@@ -1,5 +1,5 @@
-"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml|module:Class`:
-walk a course.
+"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml|module:Class
+[--gait-family F] [--slope-sensing]`: walk a course.
 
 Thin: parse -> course, controller (a built-in strategy's, or a user's loaded by
 ``tgpso.control.plugin``), thresholds, settings -> ``tgpso.tasks.course`` (and, with
@@ -49,6 +49,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "if the course has soil, else estimate-table1), estimate-table1 "
                         "(calibrated on Table 1 rock / sand / clay), estimate-soil (on rock / "
                         "dry-sand / wet-loam), or a JSON file")
+    p.add_argument("--gait-family", default="tripod", metavar="F",
+                   help="the gait family the built-in strategies walk their gaits in (and "
+                        "whose support groups they sense): tripod (default), tetrapod, "
+                        "ripple, wave")
     p.add_argument("--slope-sensing", action="store_true",
                    help="remove the ground's inclination (the stance plane of the feet, the "
                         "IMU's gravity) from the robot's sinkage estimate (opt-in; level "
@@ -102,6 +106,15 @@ def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
     return "adaptive", default_table(course)
 
 
+def _family(name: str) -> Any:
+    from tgpso.gait.families import gait_family
+
+    try:
+        return gait_family(name)
+    except ValueError as exc:
+        raise UsageError(f"--gait-family: {str(exc).removeprefix('gait family: ')}") from None
+
+
 def _controller(args: argparse.Namespace, strategy: str, table: Any, adaptive: Any) -> Any:
     """The controller that walks: a built-in strategy's, or the user's ``module:Class``."""
     from tgpso.control.plugin import load_controller
@@ -109,7 +122,7 @@ def _controller(args: argparse.Namespace, strategy: str, table: Any, adaptive: A
 
     if strategy not in ("adaptive", "fixed"):
         return load_controller(strategy)
-    return strategy_controller(strategy, table, adaptive)
+    return strategy_controller(strategy, table, adaptive, _family(args.gait_family))
 
 
 def _check_user_flags(args: argparse.Namespace) -> None:
@@ -120,7 +133,8 @@ def _check_user_flags(args: argparse.Namespace) -> None:
                          "(privileged_channels)")
     unused = [f for f, v in (("--thresholds", args.thresholds != "auto"),
                              ("--confirm", args.confirm is not None),
-                             ("--slope-sensing", args.slope_sensing)) if v]
+                             ("--slope-sensing", args.slope_sensing),
+                             ("--gait-family", args.gait_family != "tripod")) if v]
     if unused and not args.compare:
         raise UsageError(f"{' and '.join(unused)} set the built-in strategies' detection; "
                          "with a controller of your own they apply only to the --compare "
@@ -185,6 +199,7 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.tasks.course_strategies import comparison_rows, walk_rivals
 
     _check_args(args)
+    _family(args.gait_family)
     course = parse_course(args.course)
     strategy, table = _table(args, course)
     if strategy not in ("adaptive", "fixed"):
@@ -203,8 +218,8 @@ def run(args: argparse.Namespace) -> int:
         if sim.settle_failure:
             raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
         result = walk_controller(sim, course, controller, settings, strategy, seed=args.seed)
-        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy)
-                  if args.compare else [])
+        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy,
+                              family=_family(args.gait_family)) if args.compare else [])
         model = sim.scene.model
     record = course_record(result)
     if strategy not in ("adaptive", "fixed"):  # a user's controller may draw from its seed

@@ -22,6 +22,7 @@ from tgpso.control.detection import AdaptiveSettings, GroundDetector, detection_
 from tgpso.control.driver import GaitDriver
 from tgpso.control.gait_table import GaitTable
 from tgpso.control.protocol import ControlContext, Decision, Landing
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.params import GaitParams
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
 from tgpso.sim.sensed import SensedSoFar
@@ -30,18 +31,19 @@ __all__ = ["GaitSchedule"]
 
 
 class GaitSchedule:
-    """Walk ``first``; at the start of cycle k switch to ``changes[k]`` (cycle 0 = the first)."""
+    """Walk ``first``; at the start of cycle k switch to ``changes[k]`` (cycle 0 = the first);
+    every gait in ``family`` (default tripod)."""
 
     def __init__(self, first: GaitParams, dt_s: float | None = None,
                  changes: Mapping[int, GaitParams] = MappingProxyType({}),
                  robot: RobotGeometry = DEFAULT_ROBOT, *, ramp_cycles: float = 1.0,
                  transition_cycles: float = 1.0, detection: AdaptiveSettings | None = None,
-                 source: str = "a gait schedule") -> None:
+                 source: str = "a gait schedule", family: GaitFamily = TRIPOD) -> None:
         if any(k < 1 for k in changes):
             raise ValueError("gait schedule: changes start at cycle 1 or later")
         self.first, self.changes, self.source = first, dict(changes), source
         self.ramp_cycles, self.transition_cycles = ramp_cycles, transition_cycles
-        self.detection = detection
+        self.detection, self.family = detection, family
         self.privileged_channels = (frozenset() if detection is None
                                     else detection.privileged_channels)
         self.log: list[Decision] = []
@@ -51,9 +53,10 @@ class GaitSchedule:
 
     def reset(self, context: ControlContext) -> None:
         driver = GaitDriver(context.dt_s, context.robot, ramp_cycles=self.ramp_cycles,
-                            transition_cycles=self.transition_cycles)
+                            transition_cycles=self.transition_cycles, family=self.family)
         detector = (None if self.detection is None
-                    else GroundDetector(self.detection, context.dt_s, context.robot))
+                    else GroundDetector(self.detection, context.dt_s, context.robot,
+                                        self.family))
         self._walk = (driver, detector)
         self.log = []
 
@@ -82,6 +85,8 @@ class GaitSchedule:
 
     def describe(self) -> dict[str, Any]:
         detected = {} if self.detection is None else detection_record(self.detection)
+        if self.family != TRIPOD:
+            detected["gait_family"] = self.family.name
         if not self.changes:  # one gait: the table that has it for every class
             return {**detected, "gait_table": GaitTable.uniform(self.first,
                                                                 self.source).as_dict()}

@@ -26,6 +26,7 @@ from tgpso.control.adaptive import AdaptiveController, AdaptiveSettings
 from tgpso.control.gait_table import SOIL_GAITS, TABLE1_GAITS, GaitTable
 from tgpso.control.protocol import Controller
 from tgpso.control.scheduled import GaitSchedule
+from tgpso.gait.families import TRIPOD, GaitFamily
 from tgpso.gait.params import FIXED_GAIT
 from tgpso.ground.courses import Course
 from tgpso.robot import DEFAULT_ROBOT, RobotGeometry
@@ -66,30 +67,33 @@ def rival_tables(table: GaitTable, strategy: str) -> list[tuple[str, GaitTable]]
                      for c in RIVAL_CLASSES]
 
 
-def fixed_controller(table: GaitTable, adaptive: AdaptiveSettings) -> GaitSchedule:
-    """One gait everywhere (``table`` must be uniform), sensing with ``adaptive`` for the
-    record and never switching."""
+def fixed_controller(table: GaitTable, adaptive: AdaptiveSettings,
+                     family: GaitFamily = TRIPOD) -> GaitSchedule:
+    """One gait everywhere (``table`` must be uniform) in ``family``, sensing with
+    ``adaptive`` for the record and never switching."""
     if not table.is_uniform:
         raise ValueError(f"fixed gait: the table ({table.source}) has more than one gait")
     return GaitSchedule(table.gait_for(TerrainClass.ROCK), detection=adaptive,
-                        source=table.source)
+                        source=table.source, family=family)
 
 
-def strategy_controller(strategy: str, table: GaitTable,
-                        adaptive: AdaptiveSettings) -> Controller:
+def strategy_controller(strategy: str, table: GaitTable, adaptive: AdaptiveSettings,
+                        family: GaitFamily = TRIPOD) -> Controller:
     """The controller of a built-in strategy: ``fixed`` walks ``table``'s one gait, any other
-    name the adaptive controller of ``table``."""
+    name the adaptive controller of ``table``; either in ``family``."""
     if strategy == FIXED:
-        return fixed_controller(table, adaptive)
-    return AdaptiveController(table, adaptive)
+        return fixed_controller(table, adaptive, family)
+    return AdaptiveController(table, adaptive, family=family)
 
 
 def walk_rivals(sim: Simulator, course: Course, table: GaitTable, adaptive: AdaptiveSettings,
                 settings: CourseSettings, strategy: str,
-                robot: RobotGeometry = DEFAULT_ROBOT) -> list[CourseResult]:
-    """Walk every rival of ``strategy`` on ``sim`` (the strategy's own simulator)."""
-    return [walk_controller(sim, course, fixed_controller(rival, adaptive), settings, name,
-                            robot)
+                robot: RobotGeometry = DEFAULT_ROBOT,
+                family: GaitFamily = TRIPOD) -> list[CourseResult]:
+    """Walk every rival of ``strategy`` on ``sim`` (the strategy's own simulator), in
+    ``family``."""
+    return [walk_controller(sim, course, fixed_controller(rival, adaptive, family), settings,
+                            name, robot)
             for name, rival in rival_tables(table, strategy)]
 
 
