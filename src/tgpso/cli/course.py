@@ -1,5 +1,5 @@
-"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml|module:Class`:
-walk a course.
+"""`tgpso course --course SPEC|FILE.toml --strategy adaptive|fixed|TABLE.toml|module:Class
+[--gait-family F] [--slope-sensing]`: walk a course.
 
 Thin: parse -> course, controller (a built-in strategy's, or a user's loaded by
 ``tgpso.control.plugin``), thresholds, settings -> ``tgpso.tasks.course`` (and, with
@@ -49,6 +49,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "if the course has soil, else estimate-table1), estimate-table1 "
                         "(calibrated on Table 1 rock / sand / clay), estimate-soil (on rock / "
                         "dry-sand / wet-loam), or a JSON file")
+    p.add_argument("--gait-family", default="tripod", metavar="F",
+                   help="the gait family the built-in strategies walk their gaits in (and "
+                        "whose support groups they sense): tripod (default), tetrapod, "
+                        "ripple, wave")
+    p.add_argument("--slope-sensing", action="store_true",
+                   help="remove the ground's inclination (the stance plane of the feet, the "
+                        "IMU's gravity) from the robot's sinkage estimate (opt-in; level "
+                        "ground reads the same)")
+    p.add_argument("--level-below-deg", type=float, default=None, metavar="DEG",
+                   help="with --slope-sensing: inclinations below this count as level "
+                        "(default 1 degree)")
     p.add_argument("--confirm", type=int, default=None, metavar="N",
                    help="landings of one class needed to accept it (debouncing; default 3)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
@@ -95,6 +106,15 @@ def _table(args: argparse.Namespace, course: Any) -> tuple[str, Any]:
     return "adaptive", default_table(course)
 
 
+def _family(name: str) -> Any:
+    from tgpso.gait.families import gait_family
+
+    try:
+        return gait_family(name)
+    except ValueError as exc:
+        raise UsageError(f"--gait-family: {str(exc).removeprefix('gait family: ')}") from None
+
+
 def _controller(args: argparse.Namespace, strategy: str, table: Any, adaptive: Any) -> Any:
     """The controller that walks: a built-in strategy's, or the user's ``module:Class``."""
     from tgpso.control.plugin import load_controller
@@ -102,7 +122,7 @@ def _controller(args: argparse.Namespace, strategy: str, table: Any, adaptive: A
 
     if strategy not in ("adaptive", "fixed"):
         return load_controller(strategy)
-    return strategy_controller(strategy, table, adaptive)
+    return strategy_controller(strategy, table, adaptive, _family(args.gait_family))
 
 
 def _check_user_flags(args: argparse.Namespace) -> None:
@@ -112,7 +132,9 @@ def _check_user_flags(args: argparse.Namespace) -> None:
                          "your own declares any privileged traces it reads itself "
                          "(privileged_channels)")
     unused = [f for f, v in (("--thresholds", args.thresholds != "auto"),
-                             ("--confirm", args.confirm is not None)) if v]
+                             ("--confirm", args.confirm is not None),
+                             ("--slope-sensing", args.slope_sensing),
+                             ("--gait-family", args.gait_family != "tripod")) if v]
     if unused and not args.compare:
         raise UsageError(f"{' and '.join(unused)} set the built-in strategies' detection; "
                          "with a controller of your own they apply only to the --compare "
@@ -128,6 +150,20 @@ def _thresholds(text: str, course: Any) -> Any:
     if text == "auto":
         return robot_thresholds(has_soil(course))
     return thresholds_from_arg(text, Classifies.ESTIMATE, extra=("auto",))
+
+
+def _estimator(args: argparse.Namespace) -> Any:
+    """The sinkage estimator's settings: the default, or slope-aware (--slope-sensing)."""
+    from tgpso.control.sensing import EstimatorSettings
+
+    if args.level_below_deg is not None and not args.slope_sensing:
+        raise UsageError("--level-below-deg needs --slope-sensing")
+    if not args.slope_sensing:
+        return EstimatorSettings()
+    level = 1.0 if args.level_below_deg is None else args.level_below_deg
+    if not (math.isfinite(level) and level >= 0):
+        raise UsageError(f"--level-below-deg must be a number >= 0 (degrees), got {level}")
+    return EstimatorSettings(slope_correction=True, level_below_deg=level)
 
 
 def _check_args(args: argparse.Namespace) -> None:
@@ -163,13 +199,15 @@ def run(args: argparse.Namespace) -> int:
     from tgpso.tasks.course_strategies import comparison_rows, walk_rivals
 
     _check_args(args)
+    _family(args.gait_family)
     course = parse_course(args.course)
     strategy, table = _table(args, course)
     if strategy not in ("adaptive", "fixed"):
         _check_user_flags(args)
     adaptive = AdaptiveSettings(_thresholds(args.thresholds, course),
                                 sensing=args.sensing or "robot",
-                                confirm_landings=3 if args.confirm is None else args.confirm)
+                                confirm_landings=3 if args.confirm is None else args.confirm,
+                                estimator=_estimator(args))
     controller = _controller(args, strategy, table, adaptive)
     if args.plot and not {"sensing", "thresholds"} <= set(description(controller)):
         raise UsageError("--plot draws the sensed sinkage against the thresholds: it needs a "
@@ -180,8 +218,8 @@ def run(args: argparse.Namespace) -> int:
         if sim.settle_failure:
             raise ValueError(f"course: the robot cannot stand at the start ({sim.settle_failure})")
         result = walk_controller(sim, course, controller, settings, strategy, seed=args.seed)
-        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy)
-                  if args.compare else [])
+        rivals = (walk_rivals(sim, course, table, adaptive, settings, strategy,
+                              family=_family(args.gait_family)) if args.compare else [])
         model = sim.scene.model
     record = course_record(result)
     if strategy not in ("adaptive", "fixed"):  # a user's controller may draw from its seed
