@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from tgpso.cli.common import (
     UsageError,
@@ -13,6 +14,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.family_flag import add_family_option, families_from_args
 from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
@@ -34,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="budget = particles x iterations evaluations for every method")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
+    add_family_option(p)
     add_executor_options(p)
     add_sim_options(p)
     p.set_defaults(handler=run)
@@ -53,13 +56,27 @@ def run(args: argparse.Namespace) -> int:
         terrains=terrains,
         algorithms=parse_list(args.algorithms, "algorithms", algorithm_names()),
         seeds=tuple(range(args.seeds)), population=args.particles, iterations=args.iterations,
-        evaluator=evaluator_settings(args))
+        evaluator=evaluator_settings(args), families=families_from_args(args))
     with overall_bar(config.total_evaluations, "compare", args.quiet) as bar:
-        run_comparison(config, args.out, executor=args.executor, workers=args.workers,
-                       address=args.address, resume=args.resume, progress=bar.report)
+        results = run_comparison(config, args.out, executor=args.executor,
+                                 workers=args.workers, address=args.address,
+                                 resume=args.resume, progress=bar.report)
+    if config.families != ("tripod",):
+        print(format_family_optima(results))
     from tgpso.analysis import write_comparison  # scipy.stats: only when reporting
 
     written = write_comparison(args.out, figures=not args.no_figures)
     print(f"wrote {written['table3']}, {written['table2']}, {written['stats']}, "
           f"{written['report']}")
     return 0
+
+
+def format_family_optima(results: list[dict[str, Any]]) -> str:
+    """One line per run: the family its optimum walks in, and how the families were searched."""
+    lines = []
+    for r in results:
+        how = r.get("family_search") or "one family"
+        family = r.get("best_gait_family") or "tripod"
+        lines.append(f"{r['terrain']}/{r['algorithm']}/seed{r['seed']}: optimum {family} "
+                     f"(reward {float(r['best']['reward']):.4f}; {how})")
+    return "\n".join(lines)

@@ -13,6 +13,7 @@ from tgpso.cli.common import (
     dumps,
     evaluator_settings,
 )
+from tgpso.cli.family_flag import add_family_option, families_from_args
 from tgpso.cli.flags import at_least, from_flags
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
@@ -29,6 +30,7 @@ def add_gait_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--iterations", type=int, default=None,
                    help="budget = particles x iterations (default 30)")
     g.add_argument("--out", default=None, help="run folder (gait optimisation)")
+    add_family_option(g)
     add_executor_options(p)
     add_sim_options(p)
 
@@ -46,8 +48,12 @@ def gait_config(args: argparse.Namespace) -> RunConfig:
         at_least(args.iterations, 1, "--iterations")
     at_least(args.seed, 0, "--seed")
     budget = args.budget if args.budget is not None else population * (args.iterations or 30)
+    families = families_from_args(args)
+    if args.algorithm == "fixed" and families != ("tripod",):
+        raise UsageError("--gait-family: the fixed gait is the paper's tripod gait; search "
+                         "other families with an optimizer")
     fixed = {"terrain": args.terrain, "algorithm": args.algorithm, "seed": args.seed,
-             "evaluator": evaluator_settings(args)}
+             "evaluator": evaluator_settings(args), "families": families}
 
     def searchable(population: int = 20, budget: int = 600) -> RunConfig:
         config = RunConfig(**fixed, population=population, budget=budget)
@@ -81,23 +87,38 @@ def run_gait(args: argparse.Namespace) -> int:
             "history": result["history"], "stop_reason": result["stop_reason"],
             "best": best,  # every key of `tgpso evaluate --json`'s record, plus its row index
             "out": str(args.out),
+            **{k: result[k] for k in _FAMILY_KEYS if k in result},
         }))
         return 0
     print(f"{result['algorithm']} on {result['terrain']} (seed {result['seed']}): "
           f"{result['evaluations']} evaluations, {result['stop_reason']}")
     print(format_best(best))
+    if "family_search" in result:
+        rewards = ", ".join(f"{f} {'-' if r is None else format(r, '.4f')}"
+                            for f, r in result["best_reward_by_family"].items())
+        print(f"families searched ({result['family_search']}): best reward by family "
+              f"{rewards}; the optimum is a {result['best_gait_family']} gait")
     print(f"files in {args.out}")
     return 0
 
 
+_FAMILY_KEYS = ("gait_families", "family_search", "family_budgets", "best_gait_family",
+                "best_reward_by_family")
+
+
 def format_best(best: dict[str, Any]) -> str:
-    """The best gait's line.  A value a results file stores as null (an infinite COT, e.g.
-    a gait that makes no progress, read back from result.json) prints as inf."""
+    """The best gait's line (its family and duty factor when the record has them).  A value
+    a results file stores as null (an infinite COT, e.g. a gait that makes no progress, read
+    back from result.json) prints as inf."""
     def num(key: str, spec: str, scale: float = 1.0) -> str:
         value = best.get(key)
         return "inf" if value is None else format(float(value) * scale, spec)
 
-    return (f"best gait L={num('step_length_m', '.4f')} m H={num('step_height_m', '.4f')} m "
-            f"f={num('step_frequency_hz', '.3f')} Hz: reward {num('reward', '.4f')} "
+    family = f"{best['gait_family']} " if best.get("gait_family") else ""
+    duty = (f" beta={num('gait_duty_factor', '.3f')}"
+            if best.get("gait_duty_factor") is not None else "")
+    return (f"best {family}gait L={num('step_length_m', '.4f')} m "
+            f"H={num('step_height_m', '.4f')} m "
+            f"f={num('step_frequency_hz', '.3f')} Hz{duty}: reward {num('reward', '.4f')} "
             f"(speed {num('speed_mps', '.3f')} m/s, COT {num('cot', '.3f')}, "
             f"sigma_z {num('com_z_std_m', '.2f', 1e3)} mm)")

@@ -13,6 +13,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.family_flag import add_family_option, families_from_args
 from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.cli.progress import overall_bar
@@ -39,6 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--algorithms", default=None, metavar="A1,A2,...",
                    help=f"methods (default all {len(STUDY_ALGORITHMS)}: "
                         f"{','.join(STUDY_ALGORITHMS)})")
+    add_family_option(p)
     add_executor_options(p)
     add_sim_options(p)
     p.set_defaults(handler=run)
@@ -61,6 +63,7 @@ def run(args: argparse.Namespace) -> int:
     with overall_bar(None, "reproduce", args.quiet) as bar:  # the total comes with the grid
         written = reproduce(args.out, quick=args.quick, seeds=args.seeds, terrains=terrains,
                             algorithms=algorithms, settings=settings,
+                            families=families_from_args(args),
                             executor=args.executor, workers=args.workers,
                             address=args.address, resume=args.resume, progress=bar.report)
     from tgpso.results.files import read_csv_dicts

@@ -17,6 +17,7 @@ from typing import Any
 
 from tgpso.experiments.config import RunConfig, evaluations_per_iteration
 from tgpso.experiments.executors import Executor, make_executor
+from tgpso.experiments.family_search import DEFAULT_FAMILIES, parse_families
 from tgpso.experiments.progress import GridTally, Progress, ProgressFn
 from tgpso.experiments.reuse import ReusingExecutor, known_records
 from tgpso.experiments.runner import evaluations_done, run_optimization
@@ -37,8 +38,11 @@ class CompareConfig:
     population: int = 20
     iterations: int = 30
     evaluator: EvaluatorSettings = field(default_factory=EvaluatorSettings)
+    families: tuple[str, ...] = DEFAULT_FAMILIES
+    """The gait families every optimizer searches (the fixed gait stays the tripod's)."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "families", parse_families(",".join(self.families)))
         if not self.terrains or not self.algorithms or not self.seeds:
             raise ValueError("compare: need at least one terrain, algorithm and seed")
         names = [t.name for t in self.terrains]
@@ -56,7 +60,8 @@ class CompareConfig:
     def run_config(self, terrain: GroundModel, algorithm: str, seed: int) -> RunConfig:
         return RunConfig(terrain=terrain, algorithm=algorithm, seed=seed,
                          population=self.population, budget=self.budget,
-                         evaluator=self.evaluator)
+                         evaluator=self.evaluator,
+                         families=DEFAULT_FAMILIES if algorithm == "fixed" else self.families)
 
     def cells(self) -> Iterator[RunConfig]:
         """Every run of the grid, in the order they run (terrain, algorithm, seed)."""
@@ -71,8 +76,10 @@ class CompareConfig:
         return sum(c.effective_budget for c in self.cells())
 
     def to_dict(self) -> dict[str, Any]:
+        """compare.json's grid; ``gait_families`` (and each method's ``family_search``) only
+        when it searches other families than the tripod (a tripod grid's is as before)."""
         run = self.run_config(self.terrains[0], self.algorithms[0], self.seeds[0]).to_dict()
-        return {
+        out = {
             "terrains": [t.name for t in self.terrains],
             "terrain_params": [t.as_dict() for t in self.terrains],
             "algorithms": list(self.algorithms),
@@ -85,6 +92,12 @@ class CompareConfig:
                 for a in self.algorithms if a != "fixed"},
             "evaluator": run["evaluator"],
         }
+        if self.families != DEFAULT_FAMILIES:
+            out["gait_families"] = list(self.families)
+            out["family_search_by_algorithm"] = {
+                a: self.run_config(self.terrains[0], a, self.seeds[0]).family_search
+                for a in self.algorithms if a != "fixed"}
+        return out
 
 
 def run_label(run: RunConfig) -> str:

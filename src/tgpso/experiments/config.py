@@ -6,6 +6,14 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
+from tgpso.experiments.family_search import (
+    CATEGORICAL,
+    DEFAULT_FAMILIES,
+    PER_FAMILY_SPLIT,
+    parse_families,
+    split_budgets,
+)
+from tgpso.gait.families import GaitFamily, gait_family
 from tgpso.ground import GroundModel
 from tgpso.optim import OPTIMIZERS
 from tgpso.tasks import EvaluatorSettings
@@ -36,8 +44,11 @@ class RunConfig:
     population: int = 20
     budget: int = 600
     evaluator: EvaluatorSettings = field(default_factory=EvaluatorSettings)
+    families: tuple[str, ...] = DEFAULT_FAMILIES
+    """The gait families searched (``experiments/family_search.py``); default the tripod."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "families", parse_families(",".join(self.families)))
         if self.algorithm not in algorithm_names():
             raise ValueError(f"unknown algorithm {self.algorithm!r}; choose from: "
                              f"{', '.join(algorithm_names())}")
@@ -48,6 +59,35 @@ class RunConfig:
         if self.algorithm != FIXED and self.budget < self.population:
             raise ValueError(f"budget ({self.budget}) must be at least the population "
                              f"({self.population})")
+        if self.algorithm == FIXED and self.families != DEFAULT_FAMILIES:
+            raise ValueError("gait family: the fixed gait is the paper's tripod gait; search "
+                             "other families with an optimizer")
+        if self.family_search == PER_FAMILY_SPLIT:
+            share = min(self.family_budgets)
+            if share < self.population:
+                raise ValueError(f"budget ({self.budget}) split over {len(self.families)} "
+                                 f"families gives {share} evaluations each, below the "
+                                 f"population ({self.population})")
+
+    @property
+    def gait_families(self) -> tuple[GaitFamily, ...]:
+        return tuple(gait_family(n) for n in self.families)
+
+    @property
+    def family_search(self) -> str | None:
+        """How several families are searched: ``"categorical"`` (an optimizer that takes the
+        family natively) or ``"per-family split"``; None for one family."""
+        if len(self.families) == 1:
+            return None
+        cls = OPTIMIZERS.get(self.algorithm)
+        return CATEGORICAL if cls is not None and cls.takes_categorical else PER_FAMILY_SPLIT
+
+    @property
+    def family_budgets(self) -> tuple[int, ...]:
+        """Each family's evaluations under a per-family split (the whole budget otherwise)."""
+        if self.family_search != PER_FAMILY_SPLIT:
+            return (self.budget,)
+        return split_budgets(self.budget, len(self.families))
 
     @classmethod
     def from_iterations(cls, *, iterations: int, population: int, **kwargs: Any) -> RunConfig:
@@ -62,8 +102,12 @@ class RunConfig:
         return 1 if self.algorithm == FIXED else self.budget
 
     def to_dict(self) -> dict[str, Any]:
-        """Everything a resume must match (no worker counts: they never change results)."""
-        return {
+        """Everything a resume must match (no worker counts: they never change results).
+
+        A tripod run records no family (its config is the config of before); another run
+        records ``gait_families`` and, for several, ``family_search`` (and the split's
+        ``family_budgets``)."""
+        out = {
             "format": CONFIG_FORMAT,
             "terrain": self.terrain.as_dict(),
             "algorithm": self.algorithm,
@@ -72,3 +116,10 @@ class RunConfig:
             "budget": self.effective_budget,
             "evaluator": dataclasses.asdict(self.evaluator),
         }
+        if self.families != DEFAULT_FAMILIES:
+            out["gait_families"] = list(self.families)
+        if self.family_search is not None:
+            out["family_search"] = self.family_search
+        if self.family_search == PER_FAMILY_SPLIT:
+            out["family_budgets"] = list(self.family_budgets)
+        return out

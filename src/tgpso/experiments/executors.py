@@ -9,6 +9,11 @@ workers, local or Ray, give the same bits.  A worker that dies (killed, out of m
 replaced and its share of the batch evaluated again; on Ray, so is a node that dies (its
 chunks run again on the nodes left).  Workers that cannot finish a batch raise
 ``ExecutorError``; the run's checkpoints are kept for a resume.
+
+A gait is a parameter vector of any length: the parameters its family declares, in
+``GaitFamily.parameter_names`` order.  ``evaluate(gaits, families)`` names each gait's family
+(None: every gait a tripod, the L, H, f of before); a batch may mix families, and a worker
+walks each gait in its own family (at its duty factor) with its one Evaluator.
 """
 
 from __future__ import annotations
@@ -24,11 +29,15 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
+from tgpso.gait.families import TRIPOD, GaitFamily, gait_family
 from tgpso.gait.params import GaitParams
 from tgpso.ground import GroundModel
 from tgpso.tasks import Evaluator, EvaluatorSettings
 
-Gait = tuple[float, float, float]
+Gait = tuple[float, ...]
+"""A parameter vector in its family's ``parameter_names`` order (the tripod's: L, H, f)."""
+Job = tuple[str, Gait]
+"""A gait and the name of its family: what a worker evaluates."""
 Record = dict[str, Any]
 MAX_RETRIES = 3
 RAY_TIMEOUT_S = 300.0  # a cluster without a CPU for this long is lost (nodes may rejoin)
@@ -45,9 +54,44 @@ class ExecutorError(RuntimeError):
 class Executor(Protocol):
     workers: int
 
-    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]: ...
+    def evaluate(self, gaits: Sequence[Gait],
+                 families: Sequence[str] | None = None) -> list[Record]: ...
 
     def close(self) -> None: ...
+
+
+def as_jobs(gaits: Sequence[Gait], families: Sequence[str] | None) -> list[Job]:
+    """Each gait with its family's name (None: all tripods); ValueError for a count that
+    does not match."""
+    names = [TRIPOD.name] * len(gaits) if families is None else list(families)
+    if len(names) != len(gaits):
+        raise ValueError(f"executor: {len(gaits)} gaits but {len(names)} family names")
+    return [(str(n), tuple(float(v) for v in g)) for n, g in zip(names, gaits, strict=True)]
+
+
+def _gait_of(job: Job) -> tuple[GaitParams, GaitFamily]:
+    name, values = job
+    return gait_family(name).from_values(values)
+
+
+def evaluate_jobs(evaluator: Evaluator, jobs: Sequence[Job]) -> list[Record]:
+    """The records of ``jobs`` in order, each gait walked in its family with ``evaluator``
+    (its ``family`` set per group of one family, then put back).  An evaluation is a pure
+    function of its gait and family, so the grouping changes no record."""
+    made = [_gait_of(j) for j in jobs]
+    groups: dict[GaitFamily, list[int]] = {}
+    for i, (_, family) in enumerate(made):
+        groups.setdefault(family, []).append(i)
+    out: dict[int, Record] = {}
+    before = evaluator.family
+    try:
+        for family, index in groups.items():
+            evaluator.family = family
+            evaluations = evaluator.evaluate([made[i][0] for i in index])
+            out.update(zip(index, (e.to_dict() for e in evaluations), strict=True))
+    finally:
+        evaluator.family = before
+    return [out[i] for i in range(len(jobs))]
 
 
 def balanced_split(costs: Sequence[float], parts: int) -> list[list[int]]:
@@ -65,12 +109,12 @@ def balanced_split(costs: Sequence[float], parts: int) -> list[list[int]]:
     return chunks
 
 
-def evaluate_balanced(gaits: Sequence[Gait], settings: EvaluatorSettings, parts: int,
-                      attempt: Callable[[dict[int, list[Gait]]], dict[int, list[Record] | None]],
+def evaluate_balanced(gaits: Sequence[Job], settings: EvaluatorSettings, parts: int,
+                      attempt: Callable[[dict[int, list[Job]]], dict[int, list[Record] | None]],
                       ) -> list[Record]:
     """Evaluate ``gaits`` in ``parts`` chunks of about equal walking time, records in order."""
     protocol = settings.protocol
-    costs = [protocol.walk_s_for(GaitParams.from_tuple(g)) for g in gaits]
+    costs = [protocol.walk_s_for(_gait_of(g)[0]) for g in gaits]
     index = balanced_split(costs, parts)
     records = evaluate_with_retries([[gaits[i] for i in chunk] for chunk in index], attempt)
     order = [i for chunk in index for i in chunk]  # where each record's gait stood
@@ -79,8 +123,8 @@ def evaluate_balanced(gaits: Sequence[Gait], settings: EvaluatorSettings, parts:
 
 
 def evaluate_with_retries(
-    chunks: list[list[Gait]],
-    attempt: Callable[[dict[int, list[Gait]]], dict[int, list[Record] | None]],
+    chunks: list[list[Job]],
+    attempt: Callable[[dict[int, list[Job]]], dict[int, list[Record] | None]],
 ) -> list[Record]:
     """Run ``attempt`` on the chunks still missing (None: its worker died) until all are in."""
     results: dict[int, list[Record]] = {}
@@ -103,10 +147,10 @@ def _init_worker(terrain: GroundModel, settings: EvaluatorSettings) -> None:
     _EVALUATOR = Evaluator(terrain, settings, nthread=1)
 
 
-def _evaluate_chunk(gaits: list[Gait]) -> list[Record]:
+def _evaluate_chunk(jobs: list[Job]) -> list[Record]:
     if _EVALUATOR is None:
         raise RuntimeError("worker not initialised")
-    return [r.to_dict() for r in _EVALUATOR.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+    return evaluate_jobs(_EVALUATOR, jobs)
 
 
 class InlineExecutor:
@@ -116,10 +160,12 @@ class InlineExecutor:
     def __init__(self, terrain: GroundModel, settings: EvaluatorSettings, nthread: int = 1):
         self.workers = 1
         self._evaluator = Evaluator(terrain, settings, nthread=nthread)
+        self._lock = threading.Lock()  # the evaluator's family is set per batch
 
-    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return [r.to_dict() for r in
-                self._evaluator.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+    def evaluate(self, gaits: Sequence[Gait],
+                 families: Sequence[str] | None = None) -> list[Record]:
+        with self._lock:
+            return evaluate_jobs(self._evaluator, as_jobs(gaits, families))
 
     def close(self) -> None:
         self._evaluator.close()
@@ -145,10 +191,12 @@ class LocalExecutor:
             initargs=self._args,
         )
 
-    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return evaluate_balanced(list(gaits), self._args[1], self.workers, self._attempt)
+    def evaluate(self, gaits: Sequence[Gait],
+                 families: Sequence[str] | None = None) -> list[Record]:
+        return evaluate_balanced(as_jobs(gaits, families), self._args[1], self.workers,
+                                 self._attempt)
 
-    def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
+    def _attempt(self, chunks: dict[int, list[Job]]) -> dict[int, list[Record] | None]:
         pool = self._pool  # several runs may share this executor from their own threads
         done: dict[int, list[Record] | None] = {}
         try:
@@ -220,10 +268,12 @@ class RayExecutor:
         self._shared = ray.put((uuid.uuid4().hex, terrain, settings))
         self.restarts = 0  # chunks sent again after Ray's own retries gave up
 
-    def evaluate(self, gaits: Sequence[Gait]) -> list[Record]:
-        return evaluate_balanced(list(gaits), self._settings, self.workers, self._attempt)
+    def evaluate(self, gaits: Sequence[Gait],
+                 families: Sequence[str] | None = None) -> list[Record]:
+        return evaluate_balanced(as_jobs(gaits, families), self._settings, self.workers,
+                                 self._attempt)
 
-    def _attempt(self, chunks: dict[int, list[Gait]]) -> dict[int, list[Record] | None]:
+    def _attempt(self, chunks: dict[int, list[Job]]) -> dict[int, list[Record] | None]:
         ray = self._ray
         pending = {self._task.remote(self._shared, c): i  # type: ignore[attr-defined]
                    for i, c in chunks.items()}
@@ -278,7 +328,7 @@ _RAY_EVALUATOR: tuple[str, Evaluator] | None = None
 
 
 def _ray_evaluate_chunk(shared: tuple[str, GroundModel, EvaluatorSettings],
-                        gaits: list[Gait]) -> list[Record]:
+                        gaits: list[Job]) -> list[Record]:
     """A Ray task: the chunk's records, with this worker process's Evaluator for ``shared``
     (built on its first chunk, replaced when another executor's chunk comes)."""
     global _RAY_EVALUATOR
@@ -287,8 +337,7 @@ def _ray_evaluate_chunk(shared: tuple[str, GroundModel, EvaluatorSettings],
         if _RAY_EVALUATOR is not None:
             _RAY_EVALUATOR[1].close()
         _RAY_EVALUATOR = (key, Evaluator(terrain, settings, nthread=1))
-    evaluator = _RAY_EVALUATOR[1]
-    return [r.to_dict() for r in evaluator.evaluate([GaitParams.from_tuple(g) for g in gaits])]
+    return evaluate_jobs(_RAY_EVALUATOR[1], gaits)
 
 
 def _check_reachable(address: str) -> None:

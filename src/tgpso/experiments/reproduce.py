@@ -36,6 +36,7 @@ from tgpso.experiments.crossterrain import (
     optima_from_table2,
     write_cross_terrain,
 )
+from tgpso.experiments.family_search import DEFAULT_FAMILIES
 from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.ground import resolve_terrain
 from tgpso.results.files import write_json
@@ -66,13 +67,17 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
               settings: EvaluatorSettings | None = None, executor: str = "local",
               workers: int = 2, address: str | None = None, resume: bool = False,
               progress: ProgressFn | None = None, terrains: Sequence[str] = PAPER_TERRAINS,
-              algorithms: Sequence[str] | None = None) -> dict[str, Path]:
+              algorithms: Sequence[str] | None = None,
+              families: Sequence[str] = DEFAULT_FAMILIES) -> dict[str, Path]:
     """Run the grid, write the analysis, the cross-terrain check and the report.
 
     ``seeds`` overrides the scale's number of seeds (seeds 0..N-1); ``terrains`` (presets or
     .toml files, e.g. rock, dry-sand, wet-loam for the soil study) and ``algorithms`` override
-    the paper's grounds and the study's methods.  ``progress`` follows the whole command
-    (see ``run_comparison``): the grid's evaluations, then the cross-terrain ones."""
+    the paper's grounds and the study's methods; ``families`` the gait families the
+    optimizers search (``experiments/family_search.py``; the fixed gait stays the tripod's).
+    ``progress`` follows the whole command (see ``run_comparison``): the grid's evaluations,
+    then the cross-terrain ones.  The cross-terrain check walks table 2's optima as tripod
+    gaits, so it runs for a tripod study only (table 2 names no family)."""
     scale = QUICK if quick else FULL
     if seeds is not None:
         if seeds < 1:
@@ -84,13 +89,15 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
     grounds = tuple(resolve_terrain(t) for t in terrains)
     config = CompareConfig(terrains=grounds, algorithms=scale.algorithms,
                            seeds=tuple(range(scale.seeds)), population=scale.population,
-                           iterations=scale.iterations, evaluator=settings)
+                           iterations=scale.iterations, evaluator=settings,
+                           families=tuple(families))
+    tripod_only = config.families == DEFAULT_FAMILIES
     show = progress or (lambda p: None)
     grid = config.total_evaluations
     # one count for the whole command: the grid, then the cross-terrain check (an optimum per
     # terrain when table 2's reference method ran; always redone, so never counted as done)
     cross_total = cross_evaluations(len(grounds) if "tgpso" in scale.algorithms else 0,
-                                    len(grounds))
+                                    len(grounds)) if tripod_only else 0
     t0 = time.perf_counter()
     run_comparison(config, out, executor=executor, workers=workers, address=address,
                    resume=resume, progress=lambda p: show(replace(p, total=p.total + cross_total)))
@@ -99,12 +106,14 @@ def reproduce(out: Path, *, quick: bool = False, seeds: int | None = None,
     dataset = load_dataset(out)
     write_ioh_data(dataset, out)  # ioh/ afresh: a resumed folder's may be of fewer runs
     table2 = write_csv(out / "table2.csv", TABLE2_COLUMNS, table2_rows(dataset))
-    rows = cross_evaluate(optima_from_table2(table2), grounds, settings, workers,
-                          progress=lambda done, total: show(
-                              Progress(grid + done, grid + total, "cross-terrain")))
-    cross = write_cross_terrain(out / "cross_terrain.csv", rows)
+    cross: dict[str, Path] = {}
+    if tripod_only:
+        rows = cross_evaluate(optima_from_table2(table2), grounds, settings, workers,
+                              progress=lambda done, total: show(
+                                  Progress(grid + done, grid + total, "cross-terrain")))
+        cross["cross_terrain"] = write_cross_terrain(out / "cross_terrain.csv", rows)
     written = write_report(out)
     write_json(out / "timing.json", {"runs_wall_s": t_runs,
                                      "total_wall_s": time.perf_counter() - t0,
                                      "workers": workers, "executor": executor})
-    return {**written, "cross_terrain": cross}
+    return {**written, **cross}

@@ -10,6 +10,10 @@ Files in the run folder (``tgpso.results.layout.RunFolder``):
 A run killed at any moment (SIGKILL included) resumes from its last checkpoint: rows written
 after it are cut off and evaluated again, which gives the same bytes because both the
 optimizer (its generator is in the checkpoint) and the simulation are deterministic.
+
+A run searches the gait families of its configuration (``family_search``): the rows carry each
+gait's family and declared parameters (``records.row_columns``); a tripod run's files are the
+files of before.
 """
 
 from __future__ import annotations
@@ -22,10 +26,19 @@ from typing import Any
 import numpy as np
 
 from tgpso.experiments.config import FIXED, RunConfig
-from tgpso.experiments.executors import Executor
+from tgpso.experiments.executors import Executor, Job
+from tgpso.experiments.family_search import (
+    CATEGORICAL,
+    PER_FAMILY_SPLIT,
+    FamilySplit,
+    categorical_bounds,
+    decode_categorical,
+    family_bounds,
+)
 from tgpso.experiments.progress import Progress, ProgressFn
-from tgpso.experiments.records import ROW_COLUMNS
-from tgpso.gait.params import BOUNDS, FIXED_GAIT
+from tgpso.experiments.records import FAMILY_COLUMN, row_columns
+from tgpso.gait.families import GaitFamily
+from tgpso.gait.params import FIXED_GAIT
 from tgpso.optim import make_optimizer
 from tgpso.provenance import versions
 from tgpso.results.files import as_recorded, read_json, write_json
@@ -68,11 +81,39 @@ class FixedGait:
 
 
 def make_search(config: RunConfig) -> Any:
+    """The run's search: the fixed gait, one optimizer over one family's box or the
+    categorical box of several, or one optimizer per family (``FamilySplit``, each with its
+    own generator spawned from the seed)."""
     if config.algorithm == FIXED:
         return FixedGait()
-    rng = np.random.default_rng(np.random.SeedSequence(config.seed))
-    return make_optimizer(config.algorithm, np.array(BOUNDS), population=config.population,
-                          budget=config.budget, rng=rng)
+    families = config.gait_families
+    seed = np.random.SeedSequence(config.seed)
+    if config.family_search == PER_FAMILY_SPLIT:
+        children = seed.spawn(len(families))
+
+        def make(k: int, family: GaitFamily, budget: int) -> Any:
+            return make_optimizer(config.algorithm, family_bounds(family),
+                                  population=config.population, budget=budget,
+                                  rng=np.random.default_rng(children[k]))
+
+        return FamilySplit(families, config.family_budgets, make)
+    rng = np.random.default_rng(seed)
+    if config.family_search == CATEGORICAL:
+        return make_optimizer(config.algorithm, categorical_bounds(families),
+                              population=config.population, budget=config.budget, rng=rng,
+                              categories=len(families))
+    return make_optimizer(config.algorithm, family_bounds(families[0]),
+                          population=config.population, budget=config.budget, rng=rng)
+
+
+def batch_jobs(config: RunConfig, search: Any, x: np.ndarray) -> list[Job]:
+    """The asked batch as jobs: each row's family and its declared parameters."""
+    if isinstance(search, FamilySplit):
+        name = search.current_family.name
+        return [(name, tuple(float(v) for v in row)) for row in x]
+    if config.family_search == CATEGORICAL:
+        return [decode_categorical(config.gait_families, row) for row in x]
+    return [(config.families[0], tuple(float(v) for v in row)) for row in x]
 
 
 def _normalised(config: RunConfig) -> Any:
@@ -111,7 +152,8 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
     if prepare_run_dir(paths, config, resume):
         return read_json(paths.result)
     search = make_search(config)
-    log = AppendLog(paths.evaluations, ROW_COLUMNS)
+    columns = row_columns(config.gait_families)
+    log = AppendLog(paths.evaluations, columns)
     evaluations = 0
     if paths.checkpoint.exists():
         ck = read_json(paths.checkpoint)
@@ -128,9 +170,16 @@ def run_optimization(config: RunConfig, out_dir: Path, executor: Executor, *,
     while search.stop() is None:
         x = search.ask()
         iteration = search.iterations
-        records = executor.evaluate([(float(a), float(b), float(c)) for a, b, c in x])
+        jobs = batch_jobs(config, search, x)
+        if config.families == ("tripod",):
+            records = executor.evaluate([g for _, g in jobs])
+        else:
+            records = executor.evaluate([g for _, g in jobs], [f for f, _ in jobs])
         rows = [{"eval_index": evaluations + i, "iteration": iteration, "index": i, **rec}
                 for i, rec in enumerate(records)]
+        if FAMILY_COLUMN in columns:  # a tripod's record names no family: its row does
+            for row, (family, _) in zip(rows, jobs, strict=True):
+                row[FAMILY_COLUMN] = family
         log.append(rows)
         search.tell(x, np.array([r["fitness"] for r in records], dtype=float))
         evaluations += len(rows)
@@ -153,10 +202,18 @@ def _shown(best_reward: float) -> float:
     return best_reward if math.isfinite(best_reward) else math.nan
 
 
+def _best_reward(rows: list[dict[str, Any]], family: str) -> float | None:
+    """The reward of the best (least fitness) evaluation of ``family``, None if none ran."""
+    mine = [r for r in rows if r.get(FAMILY_COLUMN) == family]
+    if not mine:
+        return None
+    return float(min(mine, key=lambda r: (r["fitness"], r["eval_index"]))["reward"])
+
+
 def _result(config: RunConfig, paths: RunFolder, search: Any) -> dict[str, Any]:
     rows = read_rows(paths.evaluations)
     best = min(rows, key=lambda r: (r["fitness"], r["eval_index"]))
-    return {
+    out = {
         "algorithm": config.algorithm,
         "terrain": config.terrain.name,
         "seed": config.seed,
@@ -167,3 +224,12 @@ def _result(config: RunConfig, paths: RunFolder, search: Any) -> dict[str, Any]:
         "stop_reason": search.stop(),
         "events": dict(getattr(search, "events", {})),  # TGPSO: stagnation/re-seed iterations
     }
+    if config.families != ("tripod",):  # a tripod run's result is the result of before
+        out["gait_families"] = list(config.families)
+        out["best_gait_family"] = best.get(FAMILY_COLUMN) or "tripod"
+    if config.family_search is not None:
+        out["family_search"] = config.family_search
+        out["best_reward_by_family"] = {f: _best_reward(rows, f) for f in config.families}
+    if config.family_search == PER_FAMILY_SPLIT:
+        out["family_budgets"] = list(config.family_budgets)
+    return out

@@ -45,6 +45,23 @@ def check_real(what: str, value: Any, low: float = -math.inf, high: float = math
     return v
 
 
+def check_categories(who: str, categories: Any, dim: int) -> int:
+    """The number of levels of a categorical last axis: 0 (none) or >= 2, beside at least one
+    continuous axis; ValueError naming ``who`` otherwise."""
+    n = check_int(f"{who}: categories", categories, 0)
+    if n == 1 or (n and dim < 2):
+        raise ValueError(f"{who}: a categorical axis needs >= 2 levels beside >= 1 continuous "
+                         f"axis, got {n} levels in {dim} dimensions")
+    return n
+
+
+def category_levels(u: FloatArray, categories: int) -> FloatArray:
+    """Unit-cube values [0, 1) of a categorical axis -> its levels k / (n - 1), k = floor(u n):
+    in the caller's box [0, n - 1] the level k sits at (about) k; read it with ``round``."""
+    k = np.minimum(np.floor(np.asarray(u, dtype=float) * categories), categories - 1)
+    return k / (categories - 1)
+
+
 def frame_origin(who: str, frame: str, box: Box) -> FloatArray:
     """The coordinate origin, in the unit cube, about which an origin-scaled update (GWO, NGO)
     works: the problem's own origin (``frame="problem"``, as published) or the cube's corner
@@ -68,6 +85,8 @@ class Optimizer(ABC):
     min_population: ClassVar[int] = 1
     evaluations_per_agent: ClassVar[int] = 1
     """Evaluations each population member costs per iteration (NGO's two phases: 2)."""
+    takes_categorical: ClassVar[bool] = False
+    """Whether the optimizer searches a categorical last axis natively (``categories=``)."""
 
     def __init__(
         self,

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 from tgpso.extras import MissingDependencyError as MissingDependencyError
 from tgpso.extras import require as _require
 from tgpso.optim import serialize as ser
-from tgpso.optim.base import Optimizer, check_real
+from tgpso.optim.base import Optimizer, check_categories, check_real
 from tgpso.optim.space import Box, FloatArray
 
 _BIG = 1e300  # stands in for +inf losses (failed evaluations): both libraries rank, not scale
@@ -187,11 +187,16 @@ class TPE(ReplayOptimizer):
     ``rng``.  A generation of ``population`` trials is asked before any is told, so within a
     generation the trials are independent draws from the same model (run ``population=1`` for
     classic one-at-a-time TPE).  Building the backend sets Optuna's logging to WARNING.
+
+    With ``categories=n`` the last axis is categorical: Optuna's ``CategoricalDistribution``
+    over the levels 0 .. n-1 (TPE's categorical Parzen estimator), returned as k / (n - 1) in
+    the unit cube (about k in a caller's box [0, n - 1]).
     """
 
     name = "tpe"
     module = "optuna"
     extra = "optuna"
+    takes_categorical = True
 
     def __init__(
         self,
@@ -201,8 +206,10 @@ class TPE(ReplayOptimizer):
         budget: int = 600,
         rng: np.random.Generator,
         sampler_options: dict[str, Any] | None = None,
+        categories: int = 0,
     ) -> None:
         super().__init__(bounds, population=population, budget=budget, rng=rng)
+        self.categories = check_categories(f"{self.name} optimizer", categories, self.dim)
         self.sampler_options = dict(sampler_options or {})
         self._names: list[str] = []
         self._dists: dict[str, Any] = {}
@@ -213,14 +220,23 @@ class TPE(ReplayOptimizer):
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         seed = int(self.rng.integers(0, 2**32 - 1))
         sampler = optuna.samplers.TPESampler(seed=seed, **self.sampler_options)
-        self._names = [f"x{j}" for j in range(self.dim)]
+        n_float = self.dim - (1 if self.categories else 0)
+        self._names = [f"x{j}" for j in range(n_float)]
         dist = optuna.distributions.FloatDistribution(0.0, 1.0)
         self._dists = dict.fromkeys(self._names, dist)
+        if self.categories:
+            self._dists["category"] = optuna.distributions.CategoricalDistribution(
+                list(range(self.categories)))
         return optuna.create_study(direction="minimize", sampler=sampler)
 
     def _backend_ask(self) -> FloatArray:
         self._trials = [self._backend.ask(self._dists) for _ in range(self.population)]
-        return np.array([[t.params[n] for n in self._names] for t in self._trials], dtype=float)
+        rows = [[t.params[n] for n in self._names] for t in self._trials]
+        if self.categories:
+            levels = self.categories - 1
+            rows = [[*r, t.params["category"] / levels] for r, t in zip(rows, self._trials,
+                                                                         strict=True)]
+        return np.array(rows, dtype=float)
 
     def _backend_tell(self, f: FloatArray) -> None:
         for trial, value in zip(self._trials, _finite(f), strict=False):
