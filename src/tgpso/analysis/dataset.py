@@ -10,6 +10,10 @@ evaluation, far too much to commit.  ``export_dataset`` writes what the report i
   which TGPSO's stagnation test fired and at which it re-seeded, and its best evaluation with
   every metric and score the report uses, at full precision.
 
+A comparison that searched other gait families than the tripod adds, at the end of both
+files, each evaluation's ``gait_family`` and the parameters beyond L, H, f its families declare
+(``best_gait_family``, ... in runs.csv); a tripod comparison's files are as before.
+
 Both are deterministic functions of the runs (gzip without timestamp or file name), so the same
 runs give the same bytes.  ``load_dataset`` rebuilds the ``Comparison`` the analysis works on
 from ``compare.json`` and these two files alone: the report is a function of them.
@@ -25,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from tgpso.analysis.load import (
+    FAMILY_COLUMN,
     GAIT_COLUMNS,
     Comparison,
     Run,
@@ -48,6 +53,7 @@ __all__ = [
     "RUN_DATA_COLUMNS",
     "dataset_paths",
     "export_dataset",
+    "family_columns",
     "has_dataset",
     "load_dataset",
 ]
@@ -96,21 +102,43 @@ def _exact(value: Any) -> str:
     return _short(value)
 
 
-def _evaluation_rows(run: Run) -> list[list[str]]:
+def family_columns(runs: Sequence[Run]) -> tuple[str, ...]:
+    """The columns a comparison of other families adds: () when every run searched the
+    tripod alone, else ``gait_family`` and the parameters beyond L, H, f, in order."""
+    if all(run.gait_families == ("tripod",) for run in runs):
+        return ()
+    extra: list[str] = []
+    for run in runs:
+        extra.extend(n for n in run.parameter_names if n not in GAIT_COLUMNS and n not in extra)
+    return (FAMILY_COLUMN, *extra)
+
+
+def _family_values(run: Run, extra: Sequence[str], i: int) -> list[str]:
+    if not extra:
+        return []
+    family = run.columns.get(FAMILY_COLUMN)
+    name = str(family[i]) if family is not None and str(family[i]) else "tripod"
+    return [name, *(_short(float(run.column(c)[i])) for c in extra[1:])]
+
+
+def _evaluation_rows(run: Run, extra: Sequence[str] = ()) -> list[list[str]]:
     keys = [run.terrain, run.algorithm, str(run.seed)]
     cols = [run.column(c) for c in ("eval_index", "iteration", *GAIT_COLUMNS, "reward",
                                     "fitness")]
     failed = run.columns["failed"]
     return [keys + [_short(int(cols[0][i])), _short(int(cols[1][i]))]
             + [_short(float(c[i])) for c in cols[2:]] + [_short(bool(failed[i]))]
+            + _family_values(run, extra, i)
             for i in range(run.n_evaluations)]
 
 
-def _run_row(run: Run) -> list[str]:
+def _run_row(run: Run, extra: Sequence[str] = ()) -> list[str]:
     events = [";".join(str(t) for t in run.events.get(name, ())) for name in _EVENTS]
     best = [_exact(run.best.get(c)) for c in BEST_COLUMNS]
+    family = ([run.best_family, *(_exact(run.best.get(c)) for c in extra[1:])]
+              if extra else [])
     return [run.terrain, run.algorithm, str(run.seed), str(run.n_evaluations), run.stop_reason,
-            *events, *best]
+            *events, *best, *family]
 
 
 def export_dataset(compare_dir: Path) -> tuple[Path, Path]:
@@ -119,10 +147,12 @@ def export_dataset(compare_dir: Path) -> tuple[Path, Path]:
     evaluations, runs = dataset_paths(compare_dir)
     ordered = [comparison.runs[(t, a, s)] for t in comparison.terrains
                for a in comparison.algorithms for s in comparison.seeds]
-    text = csv_text(EVALUATION_DATA_COLUMNS,
-                    [row for run in ordered for row in _evaluation_rows(run)])
+    extra = family_columns(ordered)
+    text = csv_text((*EVALUATION_DATA_COLUMNS, *extra),
+                    [row for run in ordered for row in _evaluation_rows(run, extra)])
     write_bytes_atomic(evaluations, gzip_member(text))
-    write_atomic(runs, csv_text(RUN_DATA_COLUMNS, [_run_row(run) for run in ordered]))
+    write_atomic(runs, csv_text((*RUN_DATA_COLUMNS, *(f"best_{c}" for c in extra)),
+                                [_run_row(run, extra) for run in ordered]))
     return evaluations, runs
 
 
@@ -136,14 +166,17 @@ def _number(path: Path, key: str, text: str) -> float:
 def _value(path: Path, key: str, text: str) -> Any:
     if key == "failed":
         return text == "true"
-    return text if key in _TEXT else _number(path, key, text)
+    return text if key in _TEXT or key == FAMILY_COLUMN else _number(path, key, text)
 
 
 def _columns(path: Path, rows: Sequence[Mapping[str, str]]) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
-    for key in EVALUATION_DATA_COLUMNS[3:]:
+    extra = [k for k in rows[0] if k not in EVALUATION_DATA_COLUMNS]
+    for key in (*EVALUATION_DATA_COLUMNS[3:], *extra):
         if key == "failed":
             out[key] = np.asarray([r[key] == "true" for r in rows], dtype=bool)
+        elif key == FAMILY_COLUMN:
+            out[key] = np.asarray([r[key] for r in rows], dtype=str)
         else:
             out[key] = np.asarray([_number(path, key, r[key]) for r in rows], dtype=float)
     return out
@@ -185,10 +218,13 @@ def load_dataset(results_dir: Path) -> Comparison:
         key = (row["terrain"], row["algorithm"], int(_number(runs_path, "seed", row["seed"])))
         if key not in columns:
             raise ValueError(f"{evaluations_path}: no evaluations of run {key}")
-        best = {c: _value(runs_path, c, row[f"best_{c}"]) for c in BEST_COLUMNS}
+        extra = [c.removeprefix("best_") for c in row if c not in RUN_DATA_COLUMNS]
+        best = {c: _value(runs_path, c, row[f"best_{c}"]) for c in (*BEST_COLUMNS, *extra)}
         runs[key] = Run(terrain=key[0], algorithm=key[1], seed=key[2], path=runs_path,
                         config={}, columns=columns[key], best=best, history=np.asarray([]),
-                        stop_reason=row["stop_reason"], events=_events(runs_path, row))
+                        stop_reason=row["stop_reason"], events=_events(runs_path, row),
+                        parameter_names=(*GAIT_COLUMNS,
+                                         *(c for c in extra if c != FAMILY_COLUMN)))
     missing = [k for k in ((t, a, s) for t in terrains for a in algorithms for s in seeds)
                if k not in runs]
     if missing:

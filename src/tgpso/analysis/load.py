@@ -25,8 +25,10 @@ import numpy as np
 
 from tgpso.results.files import read_csv, read_json_object
 from tgpso.results.layout import COMPARE, REPRODUCE, CompareFolder, RunFolder, require_kind
+from tgpso.results.runs import TRIPOD_ONLY, recorded_families
 
 __all__ = [
+    "FAMILY_COLUMN",
     "GAIT_COLUMNS",
     "REQUIRED_COLUMNS",
     "Comparison",
@@ -38,7 +40,10 @@ __all__ = [
 ]
 
 GAIT_COLUMNS = ("step_length_m", "step_height_m", "step_frequency_hz")
-"""The decision variables: stride L (m), step height H (m), step frequency f (Hz)."""
+"""The decision variables every gait family has: stride L (m), step height H (m), step
+frequency f (Hz); a run of other families records its parameters in result.json
+(``gait_parameters``) and each evaluation's family (``FAMILY_COLUMN``)."""
+FAMILY_COLUMN = "gait_family"
 
 REQUIRED_COLUMNS = ("eval_index", "iteration", "index", *GAIT_COLUMNS, "reward", "fitness",
                     "failed")
@@ -51,7 +56,7 @@ NUMERIC_COLUMNS = frozenset({
 })
 """Contract columns that must parse as numbers (blank -> NaN); unknown columns may be text."""
 
-STRING_COLUMNS = frozenset({"reason", "violations", "detected_terrain"})
+STRING_COLUMNS = frozenset({"reason", "violations", "detected_terrain", FAMILY_COLUMN})
 _TRUE = frozenset({"true", "1", "yes"})
 _FALSE = frozenset({"false", "0", "no", ""})
 
@@ -76,6 +81,16 @@ class Run:
     """result.json's events: TGPSO's ``stagnation_iterations`` and ``reseed_iterations``
     (0-based iterations after which the test fired / the swarm was re-seeded); empty for
     other methods."""
+    gait_families: tuple[str, ...] = TRIPOD_ONLY
+    """The gait families the run searched (config.json; the tripod when it records none)."""
+    parameter_names: tuple[str, ...] = GAIT_COLUMNS
+    """The gait parameters its rows hold (result.json's ``gait_parameters``; L, H, f)."""
+
+    @property
+    def best_family(self) -> str:
+        """The gait family of the best evaluation (the tripod when its record names none)."""
+        value = self.best.get(FAMILY_COLUMN)
+        return value if isinstance(value, str) and value else TRIPOD_ONLY[0]
 
     @property
     def n_evaluations(self) -> int:
@@ -224,10 +239,24 @@ def load_run(path: Path, terrain: str, algorithm: str, seed: int) -> Run:
         history = np.asarray(result.get("history", []), dtype=float).reshape(-1)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{folder.result}: 'history' is not a list of numbers") from exc
+    inner = config.get("config")
+    try:
+        families = recorded_families(inner if isinstance(inner, dict) else {})
+    except ValueError as exc:
+        raise ValueError(f"{folder.config}: {exc}") from None
     return Run(terrain=terrain, algorithm=algorithm, seed=seed, path=path, config=config,
                columns=columns, best=_numeric_fields(best), history=history,
                stop_reason=str(result.get("stop_reason", "")),
-               events=_events(result.get("events"), folder.result))
+               events=_events(result.get("events"), folder.result), gait_families=families,
+               parameter_names=_parameter_names(result.get("gait_parameters"), folder.result))
+
+
+def _parameter_names(raw: object, path: Path) -> tuple[str, ...]:
+    if raw is None:
+        return GAIT_COLUMNS
+    if not isinstance(raw, list) or not all(isinstance(n, str) for n in raw):
+        raise ValueError(f"{path}: 'gait_parameters' must be a list of column names")
+    return tuple(raw)
 
 
 def _events(raw: object, path: Path) -> dict[str, tuple[int, ...]]:

@@ -17,7 +17,10 @@ From results (``gait_table_from_results``): an ``optimize`` run folder (result.j
 of such run folders, or a ``compare``/``reproduce`` folder (runs/<terrain>/<algorithm>/seed*/),
 as ``tgpso.results.runs`` finds and reads them; each run's best gait is filed under its
 terrain's class (from its config.json), the best reward winning among seeds; TGPSO runs are
-preferred when a comparison holds several methods.
+preferred when a comparison holds several methods.  A table holds tripod gaits: a run whose
+optimum walks another gait family (its best record's ``gait_family``) is refused in one line,
+as is a run that records a family this code does not know; a run made before gait families
+were searched records none and is read as a tripod run.
 From a TOML file (``gait_table_from_toml``): ``[rock]``, ``[sand]``, ``[clay]`` tables with
 ``step_length_m``, ``step_height_m``, ``step_frequency_hz``, and an optional top-level
 ``source`` string; optionally ``[[bin]]`` tables, each a gait (the same three keys) for one
@@ -38,6 +41,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from tgpso.gait.families import FAMILY_NAMES, TRIPOD
 from tgpso.gait.params import GaitParams
 from tgpso.results.layout import RunFolder
 from tgpso.results.runs import finished_runs, read_run
@@ -223,6 +227,17 @@ def _run(folder: RunFolder) -> tuple[str, str, str, float, GaitParams]:
                          f"(rock, sand or clay), got {cls!r}")
     if run.reward is None:
         raise ValueError(f"gait table: {folder.result}: no best evaluation with a reward")
+    try:
+        families = run.gait_families
+    except ValueError as exc:
+        raise ValueError(f"gait table: {folder.config}: {exc}") from None
+    unknown = [f for f in (*families, run.gait_family) if f not in FAMILY_NAMES]
+    if unknown:
+        raise ValueError(f"gait table: {folder.config}: gait family {unknown[0]!r} is not one "
+                         f"this version of tgpso knows ({', '.join(FAMILY_NAMES)})")
+    if run.gait_family != TRIPOD.name:
+        raise ValueError(f"gait table: {folder.result}: the optimum is a {run.gait_family} "
+                         "gait; a gait table holds tripod gaits")
     gait = _gait(run.best, f"gait table: {folder.result}: best")
     return str(cls), run.terrain, run.algorithm, run.reward, gait
 

@@ -17,7 +17,7 @@ from typing import Any
 
 from tgpso.experiments.config import RunConfig, evaluations_per_iteration
 from tgpso.experiments.executors import Executor, make_executor
-from tgpso.experiments.family_search import DEFAULT_FAMILIES, parse_families
+from tgpso.experiments.family_search import DEFAULT_FAMILIES, check_known, parse_families
 from tgpso.experiments.progress import GridTally, Progress, ProgressFn
 from tgpso.experiments.reuse import ReusingExecutor, known_records
 from tgpso.experiments.runner import evaluations_done, run_optimization
@@ -25,6 +25,7 @@ from tgpso.ground import GroundModel
 from tgpso.provenance import git_revision, versions
 from tgpso.results.files import as_recorded, read_json_object, write_json
 from tgpso.results.layout import CompareFolder, RunFolder
+from tgpso.results.runs import recorded_families
 from tgpso.tasks import EvaluatorSettings
 
 
@@ -113,7 +114,9 @@ def _prepare(root: Path, config: CompareConfig, resume: bool) -> None:
     wanted = as_recorded(config.to_dict())
     meta_path = CompareFolder(root).meta
     if meta_path.exists():
-        stored = {k: v for k, v in read_json_object(meta_path).items() if k in wanted}
+        meta = read_json_object(meta_path)
+        check_known(recorded_families(meta), meta_path)
+        stored = {k: v for k, v in meta.items() if k in wanted}
         if stored != wanted:
             diff = sorted(k for k in wanted if stored.get(k) != wanted[k])
             raise ValueError(f"{root} holds a different comparison (differs in: "

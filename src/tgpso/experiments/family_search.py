@@ -29,8 +29,8 @@ import numpy as np
 from tgpso.gait.families import FAMILY_NAMES, GaitFamily, GaitParameter, gait_family
 
 __all__ = ["CATEGORICAL", "DEFAULT_FAMILIES", "PER_FAMILY_SPLIT", "FamilySplit", "Job",
-           "categorical_bounds", "decode_categorical", "family_bounds", "parse_families",
-           "split_budgets", "union_parameters"]
+           "categorical_bounds", "check_known", "decode_categorical", "family_bounds",
+           "parse_families", "split_budgets", "union_parameters"]
 
 DEFAULT_FAMILIES: tuple[str, ...] = ("tripod",)
 """What a run searches unless told: the tripod (the paper's gait)."""
@@ -55,6 +55,16 @@ def parse_families(text: str) -> tuple[str, ...]:
     if len(set(items)) != len(items):
         raise ValueError(f"gait family: {', '.join(items)} names a family twice")
     return tuple(items)
+
+
+def check_known(names: Sequence[str], where: object) -> tuple[str, ...]:
+    """``names`` (a results folder's recorded families) if this code knows every one, else a
+    one-line ValueError naming ``where`` (a folder made by another version of tgpso)."""
+    unknown = [n for n in names if n not in FAMILY_NAMES]
+    if unknown:
+        raise ValueError(f"{where}: gait family {unknown[0]!r} is not one this version of tgpso "
+                         f"knows ({', '.join(FAMILY_NAMES)}); it was made by another version")
+    return tuple(names)
 
 
 def family_bounds(family: GaitFamily) -> np.ndarray:

@@ -32,8 +32,10 @@ from tgpso.experiments.family_search import (
     PER_FAMILY_SPLIT,
     FamilySplit,
     categorical_bounds,
+    check_known,
     decode_categorical,
     family_bounds,
+    union_parameters,
 )
 from tgpso.experiments.progress import Progress, ProgressFn
 from tgpso.experiments.records import FAMILY_COLUMN, row_columns
@@ -41,10 +43,11 @@ from tgpso.gait.families import GaitFamily
 from tgpso.gait.params import FIXED_GAIT
 from tgpso.optim import make_optimizer
 from tgpso.provenance import versions
-from tgpso.results.files import as_recorded, read_json, write_json
+from tgpso.results.files import as_recorded, read_json, read_json_object, write_json
 from tgpso.results.layout import RunFolder
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import AppendLog, read_rows
+from tgpso.results.runs import recorded_families
 
 CHECKPOINT_FORMAT = 1
 
@@ -125,6 +128,9 @@ def prepare_run_dir(paths: RunFolder, config: RunConfig, resume: bool) -> bool:
     summary = {"algorithm": config.algorithm, "terrain": config.terrain.name, "seed": config.seed,
                "budget": config.effective_budget, "population": config.population,
                "versions": versions()}
+    if paths.config.exists():  # a family this code does not know: one line, not a mismatch
+        stored = read_json_object(paths.config).get("config")
+        check_known(recorded_families(stored if isinstance(stored, dict) else {}), paths.config)
     return prepare_folder(paths.root, paths.config, paths.result, _normalised(config), "run",
                           summary, resume)
 
@@ -227,6 +233,7 @@ def _result(config: RunConfig, paths: RunFolder, search: Any) -> dict[str, Any]:
     if config.families != ("tripod",):  # a tripod run's result is the result of before
         out["gait_families"] = list(config.families)
         out["best_gait_family"] = best.get(FAMILY_COLUMN) or "tripod"
+        out["gait_parameters"] = [p.name for p in union_parameters(config.gait_families)]
     if config.family_search is not None:
         out["family_search"] = config.family_search
         out["best_reward_by_family"] = {f: _best_reward(rows, f) for f in config.families}

@@ -17,7 +17,23 @@ from typing import Any
 from tgpso.results.files import read_json_object
 from tgpso.results.layout import CompareFolder, CourseFolder, RunFolder
 
-__all__ = ["RunSummary", "finished_runs", "read_run"]
+__all__ = ["TRIPOD_ONLY", "RunSummary", "finished_runs", "read_run", "recorded_families"]
+
+TRIPOD_ONLY: tuple[str, ...] = ("tripod",)
+"""What a run made before gait families were a decision searched: the tripod."""
+
+
+def recorded_families(config: Mapping[str, Any]) -> tuple[str, ...]:
+    """The gait families a run configuration (config.json's ``config``) records it searched:
+    its ``gait_families``, the tripod when it records none (results made before); ValueError
+    (one line) when the entry is not a list of names.  Whether a name is a family this code
+    knows is the caller's to check (``experiments.family_search.check_known``)."""
+    raw = config.get("gait_families")
+    if raw is None:
+        return TRIPOD_ONLY
+    if not isinstance(raw, list) or not raw or not all(isinstance(n, str) for n in raw):
+        raise ValueError(f"gait_families must be a non-empty list of names, got {raw!r}")
+    return tuple(raw)
 
 
 @dataclass(frozen=True)
@@ -54,6 +70,17 @@ class RunSummary:
         """The recorded terrain's class (rock, sand, clay), None if not recorded."""
         cls = (self.terrain_params or {}).get("terrain_class")
         return cls if isinstance(cls, str) else None
+
+    @property
+    def gait_families(self) -> tuple[str, ...]:
+        """The families the run searched (the tripod for a run that records none)."""
+        return recorded_families(self.config)
+
+    @property
+    def gait_family(self) -> str:
+        """The family of the best evaluation (the tripod when its record names none)."""
+        value = self.best.get("gait_family")
+        return value if isinstance(value, str) and value else TRIPOD_ONLY[0]
 
     @property
     def evaluator(self) -> object | None:
