@@ -173,7 +173,8 @@ def test_a_folder_made_before_loads_as_tripod_and_an_unknown_family_is_refused(
     assert "gait_families" not in config["config"]
     loaded = load_run(old, "rock", "random", 0)
     assert loaded.gait_families == ("tripod",) and loaded.best_family == "tripod"
-    assert gait_table_from_results(old).source  # a tripod optimum serves a gait table
+    with pytest.raises(ValueError, match="missing class sand, clay"):  # past the family check
+        gait_table_from_results(old)
     capsys.readouterr()
     newer = tmp_path / "newer"
     shutil.copytree(references["split"], newer)
@@ -190,3 +191,21 @@ def test_a_folder_made_before_loads_as_tripod_and_an_unknown_family_is_refused(
         gait_table_from_results(newer)
     with pytest.raises(ValueError, match="holds tripod gaits"):
         gait_table_from_results(references["split"])
+
+
+def test_a_landscape_of_a_three_parameter_family_and_the_ones_it_refuses(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "wave"
+    assert main(["landscape", "--terrain", "rock", "--grid", "2,2,2", "--polish-starts", "0",
+                 "--no-numerics", "--no-figures", "--gait-family", "wave", "--workers", "1",
+                 "--out", str(out), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["best"]["gait_family"] == "wave" and summary["evaluations"] == 8
+    config = json.loads((out / "config.json").read_text())["config"]
+    assert config["gait_families"] == ["wave"]
+    for family, words in (("ripple", "the ripple gait has 4 parameters"),
+                          ("tripod,wave", "one landscape per family")):
+        assert main(["landscape", "--terrain", "rock", "--gait-family", family,
+                     "--out", str(tmp_path / "x")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert words in err and "\n" not in err

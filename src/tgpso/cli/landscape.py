@@ -16,6 +16,7 @@ from tgpso.cli.common import (
     evaluator_settings,
     terrain_arg,
 )
+from tgpso.cli.family_flag import add_family_option, families_from_args
 from tgpso.cli.flags import at_least
 from tgpso.cli.outputs import check_out_folder
 from tgpso.landscape.folder import DEFAULT_GRID, LandscapeConfig, run_landscape
@@ -48,6 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "also rewrite DIR's report with each method's gap to this optimum "
                         "(gap.csv), as `tgpso report DIR` does")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
+    add_family_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_executor_options(p)
     add_sim_options(p)
@@ -75,11 +77,19 @@ def run(args: argparse.Namespace) -> int:
     check_out_folder(args.out, "--out")
     at_least(args.polish_starts, 0, "--polish-starts")
     at_least(args.polish_evals, 1, "--polish-evals")
+    families = families_from_args(args)
+    if len(families) != 1:
+        raise UsageError("--gait-family: a landscape is of one family; run one landscape per "
+                         f"family (got {', '.join(families)})")
+    try:
+        LandscapeConfig(terrain=args.terrain, family=families[0])  # the family's own check
+    except ValueError as exc:
+        raise UsageError(f"--gait-family: {str(exc).removeprefix('gait family: ')}") from None
     config = LandscapeConfig(terrain=args.terrain, grid=parse_grid(args.grid),
                              evaluator=evaluator_settings(args),
                              polish_starts=args.polish_starts,
                              polish_evaluations=args.polish_evals,
-                             numerics=not args.no_numerics)
+                             numerics=not args.no_numerics, family=families[0])
     if args.results is not None:  # checked before the long run, not after it
         from tgpso.results.layout import CompareFolder
 

@@ -12,10 +12,12 @@ from typing import Any
 import numpy as np
 
 from tgpso.analysis.landscape_load import PLACE_COLUMNS
+from tgpso.experiments.family_search import DEFAULT_FAMILIES, parse_families
+from tgpso.gait.families import GAIT_PARAMETERS, GaitFamily, gait_family
 from tgpso.gait.params import BOUNDS
 from tgpso.ground import GroundModel
 from tgpso.tasks import EvaluatorSettings
-from tgpso.tasks.records import EVALUATION_COLUMNS
+from tgpso.tasks.records import EVALUATION_COLUMNS, record_columns
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "FORMAT", "LandscapeConfig", "ProgressFn"]
 
@@ -44,8 +46,18 @@ class LandscapeConfig:
     """Re-evaluate the optimum at half the time step (and on exact rock) afterwards."""
     chunk: int = 64
     """Grid points per batch (and per checkpoint)."""
+    family: str = DEFAULT_FAMILIES[0]
+    """The gait family every gait of the grid walks: one whose parameters are L, H, f."""
 
     def __post_init__(self) -> None:
+        names = parse_families(self.family)
+        if len(names) != 1:
+            raise ValueError("gait family: a landscape is of one family; run one landscape "
+                             f"per family (got {', '.join(names)})")
+        if gait_family(names[0]).parameters != GAIT_PARAMETERS:
+            raise ValueError(f"gait family: the landscape's grid is over L, H, f; the "
+                             f"{names[0]} gait has {len(gait_family(names[0]).parameters)} "
+                             "parameters")
         if len(self.grid) != 3 or not all(isinstance(n, int) for n in self.grid):
             raise ValueError(f"landscape: grid must be 3 whole numbers NL,NH,NF, got {self.grid}")
         if min(self.grid) < 2:
@@ -54,6 +66,20 @@ class LandscapeConfig:
         if self.polish_starts < 0 or self.polish_evaluations < 1 or self.chunk < 1:
             raise ValueError("landscape: need polish_starts >= 0, polish_evaluations >= 1 "
                              "and chunk >= 1")
+
+    @property
+    def gait_family(self) -> GaitFamily:
+        return gait_family(self.family)
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Columns of evaluations.csv.gz (``COLUMNS`` for the tripod)."""
+        return (*PLACE_COLUMNS, *record_columns(self.gait_family))
+
+    @property
+    def families(self) -> tuple[str, ...] | None:
+        """The executor's family names for a batch (None: the tripod)."""
+        return None if self.family == DEFAULT_FAMILIES[0] else (self.family,)
 
     def axes(self) -> tuple[np.ndarray, ...]:
         """Grid values of L (m), H (m), f (Hz)."""
@@ -65,11 +91,15 @@ class LandscapeConfig:
         return math.prod(self.grid)
 
     def to_dict(self) -> dict[str, Any]:
-        """Everything a resume must match (no worker counts: they never change results)."""
-        return {"format": FORMAT, "terrain": self.terrain.as_dict(), "grid": list(self.grid),
-                "bounds": [list(b) for b in BOUNDS], "chunk": self.chunk,
-                "polish_starts": self.polish_starts,
-                "polish_evaluations": self.polish_evaluations, "numerics": self.numerics,
-                "evaluator": dataclasses.asdict(self.evaluator)}
+        """Everything a resume must match (no worker counts: they never change results); a
+        family other than the tripod as ``gait_families`` (a tripod landscape's is as before)."""
+        out = {"format": FORMAT, "terrain": self.terrain.as_dict(), "grid": list(self.grid),
+               "bounds": [list(b) for b in BOUNDS], "chunk": self.chunk,
+               "polish_starts": self.polish_starts,
+               "polish_evaluations": self.polish_evaluations, "numerics": self.numerics,
+               "evaluator": dataclasses.asdict(self.evaluator)}
+        if self.family != DEFAULT_FAMILIES[0]:
+            out["gait_families"] = [self.family]
+        return out
 
 

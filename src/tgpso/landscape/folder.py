@@ -14,7 +14,9 @@ reads them back):
 - ``evaluations.csv.gz``  one row per evaluation, appended (one gzip member per chunk or
   polish step) and fsynced before the checkpoint: ``phase`` (grid | polish), ``eval_index``,
   ``iL, iH, iF`` (grid indices, blank for polish), ``start`` (polish start, blank for grid),
-  then every column of ``tgpso.tasks.records.EVALUATION_COLUMNS``; floats exact (repr).
+  then every column of ``tgpso.tasks.records.EVALUATION_COLUMNS`` (of
+  ``record_columns(family)`` for a landscape of another family with L, H, f: tetrapod,
+  wave); floats exact (repr).
   ``pandas.read_csv(path)`` reads it in one line;
 - ``checkpoint.json``     while running: how many rows / bytes of the data file are valid;
 - ``landscape.json``      axes, grid_shape, evaluations, best (the optimum's record: every key
@@ -34,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from tgpso.experiments.executors import make_executor
+from tgpso.experiments.family_search import check_known
 from tgpso.landscape.config import (
     COLUMNS,
     DEFAULT_GRID,
@@ -42,10 +45,11 @@ from tgpso.landscape.config import (
 )
 from tgpso.landscape.run import LandscapeRun
 from tgpso.provenance import versions
-from tgpso.results.files import as_recorded, read_json, write_json
+from tgpso.results.files import as_recorded, read_json, read_json_object, write_json
 from tgpso.results.layout import LandscapeFolder
 from tgpso.results.resume import prepare_folder
 from tgpso.results.rows import GzipAppendLog
+from tgpso.results.runs import recorded_families
 
 __all__ = ["COLUMNS", "DEFAULT_GRID", "LandscapeConfig", "ProgressFn", "run_landscape"]
 
@@ -58,13 +62,13 @@ def _prepare(paths: LandscapeFolder, config: LandscapeConfig, resume: bool) -> b
                           as_recorded(config.to_dict()), "landscape", header, resume)
 
 
-def _open_log(paths: LandscapeFolder) -> GzipAppendLog:
+def _open_log(paths: LandscapeFolder, config: LandscapeConfig) -> GzipAppendLog:
     """The data file cut back to its last checkpoint (rows after it are evaluated again).
 
     Without a checkpoint (a crash before the first, or a finished folder whose landscape.json
     was removed) every whole member is kept: a grid row is the same whenever it was written,
     so nothing is evaluated twice and a finished folder re-derives landscape.json."""
-    log = GzipAppendLog(paths.evaluations, COLUMNS)
+    log = GzipAppendLog(paths.evaluations, config.columns)
     if paths.checkpoint.exists():
         log.truncate(int(read_json(paths.checkpoint)["csv_bytes"]))
     else:
@@ -80,10 +84,13 @@ def run_landscape(config: LandscapeConfig, out_dir: Path, *, executor: str = "lo
     ``executor``, ``workers`` and ``address`` choose where the grid and the polish run
     (``make_executor``); they never change the files."""
     paths = LandscapeFolder(Path(out_dir))
+    if paths.config.exists():  # a family this code does not know: one line, not a mismatch
+        stored = read_json_object(paths.config).get("config")
+        check_known(recorded_families(stored if isinstance(stored, dict) else {}), paths.config)
     if _prepare(paths, config, resume):
         paths.checkpoint.unlink(missing_ok=True)  # left by a crash after the last write
         return read_json(paths.summary)
-    run = LandscapeRun(config, _open_log(paths), paths.checkpoint, progress)
+    run = LandscapeRun(config, _open_log(paths, config), paths.checkpoint, progress)
     start = time.perf_counter()
     pool = make_executor(executor, config.terrain, config.evaluator, workers, address)
     try:

@@ -16,7 +16,7 @@ evaluations run in this process (``InlineExecutor``): they are single gaits.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -65,10 +65,11 @@ def differences(baseline: Mapping[str, Any], variant: Mapping[str, Any]) -> dict
     return out
 
 
-def _evaluate(terrain: GroundModel, settings: EvaluatorSettings, gait: Gait) -> Record:
+def _evaluate(terrain: GroundModel, settings: EvaluatorSettings, gait: Gait,
+              family: Sequence[str] | None = None) -> Record:
     executor = InlineExecutor(terrain, settings)
     try:
-        return executor.evaluate([gait])[0]
+        return executor.evaluate([gait], family)[0]
     finally:
         executor.close()
 
@@ -86,10 +87,12 @@ def _entry(what: str, baseline: tuple[str, float, Record],
 
 
 def numerics(terrain: GroundModel, settings: EvaluatorSettings, gait: Gait, record: Record,
-             tick: Callable[[], None] | None = None) -> dict[str, Any]:
-    """The error bars of ``gait`` (whose record under ``settings`` is ``record``)."""
+             tick: Callable[[], None] | None = None,
+             family: Sequence[str] | None = None) -> dict[str, Any]:
+    """The error bars of ``gait`` (whose record under ``settings`` is ``record``), walked in
+    ``family`` (a one-name list; None: the tripod)."""
     dt_s = settings.physics.timestep_s
-    fine = _evaluate(terrain, _with_dt(settings, dt_s / 2), gait)
+    fine = _evaluate(terrain, _with_dt(settings, dt_s / 2), gait, family)
     if tick:
         tick()
     out: dict[str, Any] = {"timestep": _entry(
@@ -98,11 +101,11 @@ def numerics(terrain: GroundModel, settings: EvaluatorSettings, gait: Gait, reco
     if _has_exact_variant(terrain):
         exact_dt_s = min(dt_s, EXACT_CONTACT_DT_S)
         exact_settings = _with_dt(settings, exact_dt_s)
-        base = _evaluate(terrain, exact_settings, gait)
+        base = _evaluate(terrain, exact_settings, gait, family)
         if tick:
             tick()
         exact = TERRAIN_PRESETS["rock-exact"]
-        variant = _evaluate(exact, exact_settings, gait)
+        variant = _evaluate(exact, exact_settings, gait, family)
         if tick:
             tick()
         out["contact"] = _entry(

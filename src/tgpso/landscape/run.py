@@ -18,7 +18,7 @@ from tgpso.landscape.numerics import numerics, numerics_evaluations
 from tgpso.landscape.polish import Gait, PolishResult, choose_starts, polish_from
 from tgpso.results.files import write_json
 from tgpso.results.rows import GzipAppendLog, read_rows
-from tgpso.tasks.records import EVALUATION_COLUMNS
+from tgpso.tasks.records import record_columns
 
 __all__ = ["LandscapeRun"]
 
@@ -67,6 +67,12 @@ class LandscapeRun:
         self.session_evaluations += len(rows)
         self._tick(len(rows))
 
+    def _evaluate(self, executor: Executor, gaits: list[Gait]) -> list[Row]:
+        families = self.config.families
+        if families is None:
+            return executor.evaluate(gaits)
+        return executor.evaluate(gaits, families * len(gaits))
+
     def evaluate_grid(self, executor: Executor) -> None:
         """Evaluate the grid points not yet in the file, ``chunk`` at a time, in C order."""
         shape, axes = self.config.grid, self.config.axes()
@@ -76,7 +82,7 @@ class LandscapeRun:
             places = [tuple(int(i) for i in np.unravel_index(f, shape)) for f in flats]
             gaits = [(float(axes[0][a]), float(axes[1][b]), float(axes[2][c]))
                      for a, b, c in places]
-            records = executor.evaluate(gaits)
+            records = self._evaluate(executor, gaits)
             self._append([{"phase": GRID, "eval_index": f,
                            **dict(zip(INDEX_COLUMNS, place, strict=True)), **rec}
                           for f, place, rec in zip(flats, places, records, strict=True)])
@@ -108,7 +114,7 @@ class LandscapeRun:
                     raise ValueError(f"{self.log.path}: its polish rows do not follow from "
                                      "this configuration; choose another --out")
                 return float(row["reward"])
-            record = executor.evaluate([gait])[0]
+            record = self._evaluate(executor, [gait])[0]
             self._append([{"phase": POLISH, "eval_index": self.rows, "start": start,
                            **record}])
             return float(record["reward"])
@@ -127,9 +133,9 @@ class LandscapeRun:
         if not self.config.numerics:
             return
         best = _best(read_rows(self.log.path))
-        record = {k: best[k] for k in EVALUATION_COLUMNS}
+        record = {k: best[k] for k in record_columns(self.config.gait_family)}
         self.numerics = numerics(self.config.terrain, self.config.evaluator, _gait(best),
-                                 record, self._tick)
+                                 record, self._tick, family=self.config.families)
 
     def summary(self) -> dict[str, Any]:
         """landscape.json's content (without the configuration), from the data file."""
