@@ -209,3 +209,30 @@ def test_a_landscape_of_a_three_parameter_family_and_the_ones_it_refuses(
                      "--out", str(tmp_path / "x")]) == 2
         err = capsys.readouterr().err.strip()
         assert words in err and "\n" not in err
+
+
+def test_a_comparison_of_families_keeps_them_in_its_data_and_tripod_data_is_as_before(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from tgpso.analysis.dataset import EVALUATION_DATA_COLUMNS, RUN_DATA_COLUMNS, load_dataset
+    from tgpso.results.files import read_csv
+
+    out = tmp_path / "cmp"
+    assert main(["compare", "--terrains", "rock", "--algorithms", "fixed,random", "--seeds", "2",
+                 "--particles", "2", "--iterations", "2", "--gait-family", "tripod,wave",
+                 "--workers", "1", "--no-figures", "--quiet", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "rock/random/seed0: optimum " in printed and "(reward" in printed
+    meta = json.loads((out / "compare.json").read_text())
+    assert meta["gait_families"] == ["tripod", "wave"]
+    assert meta["family_search_by_algorithm"] == {"random": "categorical"}
+    header = read_csv(out / "data" / "runs.csv")[0]
+    assert tuple(header) == (*RUN_DATA_COLUMNS, "best_gait_family")  # wave adds no parameter
+    evaluations = read_csv(out / "data" / "evaluations.csv.gz")
+    assert tuple(evaluations[0]) == (*EVALUATION_DATA_COLUMNS, "gait_family")
+    assert {row[-1] for row in evaluations[1:]} <= {"tripod", "wave"}
+    fixed = [row for row in evaluations[1:] if row[1] == "fixed"]
+    assert fixed and all(row[-1] == "tripod" for row in fixed)  # the fixed gait: a tripod
+    data = load_dataset(out)
+    for run in data.runs.values():
+        assert run.best_family in ("tripod", "wave")
+        assert run.column("gait_family").shape == (run.n_evaluations,)
