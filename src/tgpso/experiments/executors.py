@@ -76,21 +76,16 @@ def _gait_of(job: Job) -> tuple[GaitParams, GaitFamily]:
 
 def evaluate_jobs(evaluator: Evaluator, jobs: Sequence[Job]) -> list[Record]:
     """The records of ``jobs`` in order, each gait walked in its family with ``evaluator``
-    (its ``family`` set per group of one family, then put back).  An evaluation is a pure
+    (one ``evaluate`` call per family).  An evaluation is a pure
     function of its gait and family, so the grouping changes no record."""
     made = [_gait_of(j) for j in jobs]
     groups: dict[GaitFamily, list[int]] = {}
     for i, (_, family) in enumerate(made):
         groups.setdefault(family, []).append(i)
     out: dict[int, Record] = {}
-    before = evaluator.family
-    try:
-        for family, index in groups.items():
-            evaluator.family = family
-            evaluations = evaluator.evaluate([made[i][0] for i in index])
-            out.update(zip(index, (e.to_dict() for e in evaluations), strict=True))
-    finally:
-        evaluator.family = before
+    for family, index in groups.items():
+        evaluations = evaluator.evaluate([made[i][0] for i in index], family)
+        out.update(zip(index, (e.to_dict() for e in evaluations), strict=True))
     return [out[i] for i in range(len(jobs))]
 
 

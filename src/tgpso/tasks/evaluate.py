@@ -71,16 +71,18 @@ class Evaluator:
         """Physics steps ``gait`` walks under the protocol."""
         return self.settings.protocol.n_steps(gait, self.dt_s)
 
-    def control(self, gait: GaitParams,
-                n_steps: int | None = None) -> tuple[np.ndarray, str | None]:
-        """(n_steps, 18) joint targets of ``gait`` (default: its protocol walk) and why they
-        could not be made (the robot then holds its nominal pose), or None."""
+    def control(self, gait: GaitParams, n_steps: int | None = None,
+                family: GaitFamily | None = None) -> tuple[np.ndarray, str | None]:
+        """(n_steps, 18) joint targets of ``gait`` in ``family`` (default: the evaluator's) over
+        its protocol walk (or ``n_steps``) and why they could not be made (the robot then holds
+        its nominal pose), or None."""
         s = self.settings
+        family = self.family if family is None else family
         n = self.n_steps(gait) if n_steps is None else n_steps
         time_s = np.arange(n) * self.dt_s
         try:
             return (joint_targets_rad(gait, time_s, self.robot, float(s.protocol.ramp_cycles),
-                                      swing_profile=s.swing_profile, family=self.family), None)
+                                      swing_profile=s.swing_profile, family=family), None)
         except UnreachableFootError as exc:
             return np.broadcast_to(nominal_joint_angles_rad(self.robot), (n, 18)).copy(), (
                 f"unreachable: {exc}")
@@ -93,21 +95,24 @@ class Evaluator:
         made = [self.control(g, n) for g in gaits]
         return np.stack([c for c, _ in made]), [e for _, e in made]
 
-    def evaluate(self, gaits: Sequence[GaitParams]) -> list[Evaluation]:
-        """Evaluate every gait, each walking its own protocol length, in order."""
+    def evaluate(self, gaits: Sequence[GaitParams],
+                 family: GaitFamily | None = None) -> list[Evaluation]:
+        """Evaluate every gait, each walking its own protocol length, in order, all in
+        ``family`` (default: the evaluator's)."""
         if not gaits:
             return []
         s = self.settings
+        family = self.family if family is None else family
         if self.sim.settle_failure:
             return [score(g, self.terrain, None, self.sim.settle_failure, s, self.robot,
-                          family=self.family) for g in gaits]
+                          family=family) for g in gaits]
 
         def one(b: int) -> Evaluation:
             gait = gaits[b]
-            ctrl, error = self.control(gait)
+            ctrl, error = self.control(gait, family=family)
             trace = self.sim.trace(self.sim.open_loop_one(ctrl), 0, error)
             result = score(gait, self.terrain, trace.signals, trace.failure, s, self.robot,
-                           family=self.family)
+                           family=family)
             if trace.qpos is None:
                 return result
             return Evaluation(result.gait, result.terrain, result.detected_terrain,
