@@ -94,6 +94,8 @@ class PolicyController:
                                        context.dt_s, context.robot)
         self._gait_params: np.ndarray | None = None
         self.log = []
+        self.observations: list[np.ndarray] = []
+        """The observation behind each decision (unnormalised), in order."""
 
     def observe(self, sensed: SensedSoFar) -> tuple[np.ndarray, tuple[Any, ...]]:
         """The observation of the cycle just walked (zeros before the first, as ``reset``
@@ -108,6 +110,7 @@ class PolicyController:
 
     def decide(self, sensed: SensedSoFar, time_s: float) -> np.ndarray:
         obs, landings = self.observe(sensed)
+        self.observations.append(obs)
         action, _ = self.model.predict(normalize(obs, self.stats), deterministic=True)
         gait = GaitParams.from_tuple(gait_of_action(action).tolist())
         cycle = self.driver.cycle(gait)
