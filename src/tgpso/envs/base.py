@@ -148,6 +148,29 @@ class TerrainEnv(gym.Env[np.ndarray, np.ndarray]):
                                     reward)
         return Scored(result, m, failure)
 
+    def outcome(self, scored: Scored, obs: np.ndarray, cls: str | None, x_end_m: float,
+                time_s: float, out_of_steps: bool
+                ) -> tuple[np.ndarray, bool, bool, dict[str, Any]]:
+        """How a step ends: terminated (a failure, or the COM at ``x_end_m`` past the
+        finish), truncated (``out_of_steps`` otherwise), the observation (zeros where a
+        diverged rollout left it non-finite) and the info every env gives."""
+        finished = self.finished(x_end_m) if math.isfinite(x_end_m) else False
+        terminated = scored.failure is not None or finished
+        truncated = not terminated and out_of_steps
+        if not np.all(np.isfinite(obs)):  # a diverged rollout: the observation is meaningless
+            obs = np.zeros_like(obs)
+        m = scored.metrics
+        info: dict[str, Any] = {
+            "true_class": cls,
+            "true_sinkage_m": finite_or_none(m.sinkage_m) if m is not None else None,
+            "time_s": time_s,
+            "failure": scored.failure,
+            "finished": finished,
+            "violations": scored.result.violations,
+            "reward_terms": self.reward_terms(scored.result),
+        }
+        return obs, terminated, truncated, info
+
     def reward_terms(self, result: RewardResult) -> dict[str, float | None]:
         return {k: finite_or_none(float(getattr(result, k))) for k in REWARD_TERMS}
 

@@ -173,27 +173,14 @@ class GaitTerrainEnv(TerrainEnv):
         cls = self.class_at(x)
         scored = self.score_window(window, (start_s, stop_s), self.weights_at(cls),
                                    trace.failure, s.metrics, s.limits, s.reward)
-        result, metrics, failure = scored.result, scored.metrics, scored.failure
-        finished = self.finished(float(latest.com_pos_m[-1, 0]))
-        terminated = failure is not None or finished
-        truncated = not terminated and self._cycles >= self.episode_cycles
+        obs, terminated, truncated, info = self.outcome(
+            scored, obs, cls, float(latest.com_pos_m[-1, 0]), stop_s,
+            self._cycles >= self.episode_cycles)
         self._done = terminated or truncated
-        if not np.all(np.isfinite(obs)):  # a diverged rollout: the observation is meaningless
-            obs = np.zeros_like(obs)
-        info: dict[str, Any] = {
-            "true_class": cls,
-            "true_sinkage_m": finite_or_none(metrics.sinkage_m) if metrics is not None
-            else None,
-            "landing_true_sinkage_m": finite_or_none(float(np.mean(truths))) if truths
-            else None,
-            "x_m": x,
-            "time_s": stop_s,
-            "failure": failure,
-            "finished": finished,
-            "violations": result.violations,
-            "reward_terms": self.reward_terms(result),
-        }
-        return obs, float(result.reward), terminated, truncated, info
+        info["landing_true_sinkage_m"] = (finite_or_none(float(np.mean(truths))) if truths
+                                          else None)
+        info["x_m"] = x
+        return obs, float(scored.result.reward), terminated, truncated, info
 
     def _keep(self, latest: Signals) -> None:
         """Append the cycle, dropping parts that end before the scoring context."""

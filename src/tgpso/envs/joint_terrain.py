@@ -38,7 +38,6 @@ observations and rewards bit for bit; the seed only seeds ``np_random``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -46,7 +45,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from tgpso.envs.base import TerrainEnv, check_count, finite_or_none
+from tgpso.envs.base import TerrainEnv, check_count
 from tgpso.envs.features import PRIVILEGED_TRACES, SENSOR_FEATURES, sensed_traces, sensor_vector
 from tgpso.envs.record import RollingSignals
 from tgpso.ground.base import GroundModel
@@ -224,25 +223,11 @@ class JointTerrainEnv(TerrainEnv):
         cls = self.class_at(float(window.com_pos_m[mid, 0]))
         scored = self.score_window(window, (start_s, stop_s), self.weights_at(cls),
                                    trace.failure, s.metrics, s.limits, s.reward)
-        result, metrics, failure = scored.result, scored.metrics, scored.failure
         x = float(latest.com_pos_m[-1, 0])
-        finished = self.finished(x) if math.isfinite(x) else False
-        terminated = failure is not None or finished
-        truncated = not terminated and self._intervals >= self.episode_intervals
+        obs, terminated, truncated, info = self.outcome(
+            scored, obs, cls, x, stop_s, self._intervals >= self.episode_intervals)
         self._done = terminated or truncated
-        if not np.all(np.isfinite(obs)):  # a diverged rollout: the observation is meaningless
-            obs = np.zeros_like(obs)
-        info: dict[str, Any] = {
-            "true_class": cls,
-            "true_sinkage_m": finite_or_none(metrics.sinkage_m) if metrics is not None
-            else None,
-            "x_m": x,
-            "time_s": stop_s,
-            "window_s": (start_s, stop_s),
-            "failure": failure,
-            "finished": finished,
-            "violations": result.violations,
-            "reward_terms": self.reward_terms(result),
-            "privileged": privileged,
-        }
-        return obs, float(result.reward), terminated, truncated, info
+        info["x_m"] = x
+        info["window_s"] = (start_s, stop_s)
+        info["privileged"] = privileged
+        return obs, float(scored.result.reward), terminated, truncated, info
